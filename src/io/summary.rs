@@ -1,0 +1,44 @@
+//! `summary.json`: what was run, what it measured, how long it took.
+
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// A named measurement with its unit.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct Metric {
+    pub value: f64,
+    pub unit: String,
+    pub description: String,
+}
+
+impl Metric {
+    pub fn new(value: f64, unit: &str, description: &str) -> Self {
+        Self { value, unit: unit.into(), description: description.into() }
+    }
+}
+
+/// The timing block.
+#[derive(Clone, Debug, Serialize)]
+pub struct Timing {
+    pub wall_s: f64,
+    pub steps: u64,
+    pub particles: usize,
+    pub particle_steps_per_s: f64,
+    pub interactions_per_s: f64,
+    pub simulated_s: f64,
+    pub wall_s_per_simulated_s: f64,
+    pub threads: usize,
+}
+
+/// The whole summary.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub description: String,
+    pub version: String,
+    /// "completed", or "stopped: <reason>".
+    pub status: String,
+    pub parameters: serde_json::Value,
+    pub metrics: BTreeMap<String, Metric>,
+    pub timing: Timing,
+}

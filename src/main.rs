@@ -1,0 +1,83 @@
+//! Command line: parse, call the runner, print errors as one line.
+
+use clap::{Parser, Subcommand};
+use sphpms::{runner, scenario};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "sphpms", version, about = "SPH + PMS validation harness (water, soil, rigid bodies)")]
+struct Cli {
+    /// Worker threads (default: all cores; results are identical for any count).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the canonical scenarios.
+    List,
+    /// Run one scenario: a name from `list` or a path to a .toml file.
+    Scenario {
+        name: String,
+        /// Output folder (default reports/<scenario>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a parameter of the file: dotted.key=value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 || rayon::ThreadPoolBuilder::new().num_threads(n).build_global().is_err() {
+            eprintln!("error: --threads {n}: must be a positive number");
+            return ExitCode::from(2);
+        }
+    }
+    match cli.command {
+        Command::List => {
+            for (name, _, description) in scenario::list_scenarios() {
+                println!("{name:<22} {description}");
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Scenario { name, out, sets, quiet } => run_scenario(&name, out, &sets, quiet),
+    }
+}
+
+fn run_scenario(name: &str, out: Option<PathBuf>, sets: &[String], quiet: bool) -> ExitCode {
+    let loaded = match scenario::find_scenario(name).and_then(|p| scenario::load(&p, sets)) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let out = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name));
+    let opts = runner::RunOptions { out: Some(out.clone()), progress: !quiet };
+    match runner::run(&loaded, &opts) {
+        Ok(r) => {
+            for (k, m) in &r.summary.metrics {
+                println!("{k:<28} {:>14.6e} {:<6} {}", m.value, m.unit, m.description);
+            }
+            println!("{}", runner::timing_line(&r.summary.timing));
+            println!("outputs in {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(match e {
+                runner::RunError::BlowUp { .. } => 3,
+                _ => 2,
+            })
+        }
+    }
+}

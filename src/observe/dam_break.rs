@@ -1,0 +1,145 @@
+//! Dam break against Martin & Moyce (1952), Phil. Trans. R. Soc. A 244, Tables 2 and 6.
+//! Non-dimensional forms of the reference files: front `Z = x/a` against `T = t sqrt(2g/a)`;
+//! residual height `η = h/(2a)` against `τ = t sqrt(g/a)`; `a` the column's width.
+//!
+//! Front, robustly: the medium particles are binned along x in bins of width Δd, starting at the
+//! back wall; the front is the largest x (plus Δd/2, the particle's own extent) in the run of
+//! bins that each hold at least 2 particles. Particles beyond the first bin with fewer are spray.
+//! Residual height: the highest particle (plus Δd/2) of the first particle layer at the back
+//! wall (`x < x_back + 1.5 Δd`). At t = 0 these give `Z = 1` and `η = 1` exactly.
+
+use super::reference::{pairs, MARTIN_MOYCE_FRONT, MARTIN_MOYCE_RESIDUAL};
+use super::{interpolate, Observer};
+use crate::io::summary::Metric;
+use crate::io::timeseries::TimeSeries;
+use crate::math::Real;
+use crate::particles::Kind;
+use crate::report::plot::{write_figure, Panel, Series};
+use crate::scenario::build::BlockInfo;
+use crate::scenario::Scene;
+use crate::solver::Solver;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+pub struct DamBreak {
+    back: Real,
+    floor: Real,
+    a: Real,
+    height: Real,
+    g: Real,
+    dx: Real,
+    material: u16,
+}
+
+/// Residual heights are compared over `τ ≤ 3` (the window; later the column is thin).
+const TAU_MAX: Real = 3.0;
+
+impl DamBreak {
+    pub fn new(scene: &Scene, block: &BlockInfo) -> Self {
+        Self {
+            back: block.min.x,
+            floor: block.min.y,
+            a: block.max.x - block.min.x,
+            height: block.max.y - block.min.y,
+            g: scene.gravity.norm(),
+            dx: scene.dx,
+            material: block.material,
+        }
+    }
+
+    fn front_and_residual(&self, s: &Solver) -> (Real, Real) {
+        let p = &s.scene.particles;
+        let mut bins: Vec<(u32, Real)> = Vec::new();
+        let mut residual: Real = 0.0;
+        let floor = self.floor;
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Medium || p.material[i] != self.material {
+                continue;
+            }
+            let x = p.pos[i].x - self.back;
+            if x < 1.5 * self.dx {
+                residual = residual.max(p.pos[i].y - floor + 0.5 * self.dx);
+            }
+            let b = (x / self.dx).floor().max(0.0) as usize;
+            if b >= bins.len() {
+                bins.resize(b + 1, (0, 0.0));
+            }
+            bins[b].0 += 1;
+            bins[b].1 = bins[b].1.max(x);
+        }
+        let mut front = 0.0;
+        for &(count, xmax) in &bins {
+            if count < 2 {
+                break;
+            }
+            front = xmax + 0.5 * self.dx;
+        }
+        (front, residual)
+    }
+}
+
+impl Observer for DamBreak {
+    fn columns(&self) -> Vec<String> {
+        ["front_m", "residual_height_m", "T", "Z", "tau", "eta"].iter().map(|s| s.to_string()).collect()
+    }
+
+    fn record(&mut self, s: &Solver) -> Vec<f64> {
+        let (front, residual) = self.front_and_residual(s);
+        let t = s.time;
+        vec![front, residual, t * (2.0 * self.g / self.a).sqrt(), front / self.a, t * (self.g / self.a).sqrt(), residual / self.height]
+    }
+
+    fn finish(&self, series: &TimeSeries, _s: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String> {
+        let col = |n: &str| series.column(n).ok_or(format!("missing column {n}"));
+        let (t_big, z, tau, eta) = (col("T")?, col("Z")?, col("tau")?, col("eta")?);
+        let front_ref = pairs(MARTIN_MOYCE_FRONT);
+        let resid_ref: Vec<(f64, f64)> = pairs(MARTIN_MOYCE_RESIDUAL).into_iter().filter(|p| p.0 <= TAU_MAX).collect();
+        let rms = |refs: &[(f64, f64)], xs: &[f64], ys: &[f64]| -> (Real, Real, usize) {
+            let errs: Vec<(Real, Real)> =
+                refs.iter().filter_map(|&(x, y)| interpolate(xs, ys, x).map(|v| ((v - y) / y, v - y))).collect();
+            let n = errs.len();
+            if n < refs.len() {
+                return (Real::NAN, Real::NAN, n);
+            }
+            let rel = (errs.iter().map(|e| e.0 * e.0).sum::<Real>() / n as Real).sqrt();
+            let abs = (errs.iter().map(|e| e.1 * e.1).sum::<Real>() / n as Real).sqrt();
+            (rel, abs, n)
+        };
+        let (front_rel, front_abs, nf) = rms(&front_ref, &t_big, &z);
+        let (res_rel, res_abs, nr) = rms(&resid_ref, &tau, &eta);
+        let mut m = BTreeMap::new();
+        let note = |n: usize, total: usize| if n < total { format!(" (NaN: the run covers only {n} of {total} points)") } else { String::new() };
+        m.insert(
+            "front_rms_rel_error".into(),
+            Metric::new(front_rel, "-", &format!("RMS of (Z_sph - Z_exp)/Z_exp over Martin & Moyce's {} front points{}", front_ref.len(), note(nf, front_ref.len()))),
+        );
+        m.insert("front_rms_error_Z".into(), Metric::new(front_abs, "-", "RMS of Z_sph - Z_exp (Z = x/a)"));
+        m.insert(
+            "residual_rms_rel_error".into(),
+            Metric::new(res_rel, "-", &format!("RMS of (eta_sph - eta_exp)/eta_exp over the {} points with tau <= 3{}", resid_ref.len(), note(nr, resid_ref.len()))),
+        );
+        m.insert("residual_rms_error_eta".into(), Metric::new(res_abs, "-", "RMS of eta_sph - eta_exp (eta = h/2a), tau <= 3"));
+        if let Some(dir) = out {
+            let front = Panel {
+                title: "Surge front".into(),
+                x_label: "T = t sqrt(2g/a)".into(),
+                y_label: "Z = x / a".into(),
+                series: vec![
+                    Series::line("SPH", t_big.iter().copied().zip(z.iter().copied()).filter(|p| p.0 <= 3.6).collect()),
+                    Series::markers("Martin & Moyce 1952", front_ref.clone()),
+                ],
+            };
+            let resid = Panel {
+                title: "Residual height at the back wall".into(),
+                x_label: "tau = t sqrt(g/a)".into(),
+                y_label: "eta = h / 2a".into(),
+                series: vec![
+                    Series::line("SPH", tau.iter().copied().zip(eta.iter().copied()).collect()),
+                    Series::markers("Martin & Moyce 1952", pairs(MARTIN_MOYCE_RESIDUAL).into_iter().filter(|p| p.0 <= tau.last().copied().unwrap_or(0.0)).collect()),
+                ],
+            };
+            write_figure(&dir.join("dam_break"), &[front, resid])?;
+        }
+        Ok(m)
+    }
+}

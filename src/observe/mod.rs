@@ -1,0 +1,50 @@
+//! Observers: the measurements a scenario names. Each records columns of `timeseries.csv` at
+//! every output step and, at the end, turns them into metrics and figures.
+pub mod dam_break;
+pub mod hydrostatic;
+pub mod reference;
+
+use crate::io::summary::Metric;
+use crate::io::timeseries::TimeSeries;
+use crate::scenario::schema;
+use crate::scenario::Scene;
+use crate::solver::Solver;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A measurement of a scenario.
+pub trait Observer {
+    /// Column names (with units) this observer adds to `timeseries.csv`.
+    fn columns(&self) -> Vec<String>;
+    /// The values of those columns now.
+    fn record(&mut self, solver: &Solver) -> Vec<f64>;
+    /// Metrics from the whole series (and the final state); figures go to `out` if given.
+    fn finish(&self, series: &TimeSeries, solver: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String>;
+}
+
+/// The observers a scenario names, bound to its scene.
+pub fn build(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>> {
+    spec.iter()
+        .map(|o| -> Box<dyn Observer> {
+            match o {
+                schema::Observer::HydrostaticPressure { block } => {
+                    Box::new(hydrostatic::HydrostaticPressure::new(scene, scene.block(block).expect("validated")))
+                }
+                schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(scene, scene.block(block).expect("validated"))),
+            }
+        })
+        .collect()
+}
+
+/// Linear interpolation of `(x, y)` samples (x increasing) at `x`; `None` outside their range.
+pub fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
+    if xs.is_empty() || x < xs[0] || x > xs[xs.len() - 1] {
+        return None;
+    }
+    let k = xs.partition_point(|&v| v < x).max(1).min(xs.len() - 1);
+    let (x0, x1, y0, y1) = (xs[k - 1], xs[k], ys[k - 1], ys[k]);
+    if x1 == x0 {
+        return Some(y1);
+    }
+    Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+}

@@ -1,0 +1,84 @@
+//! Rates of change of a water particle, gathered from its neighbours, in two passes (see
+//! `solver` for why the time integrator needs them apart):
+//! - momentum, seed eq. (8) with `σ = -p I`:
+//!   `a_i = -Σ_j m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇_i W_ij + g`, `Π_ij` Monaghan's viscosity;
+//! - continuity, seed eq. (7): `Dρ_i/Dt = Σ_j m_j (v_i - v_j)·∇_i W_ij`, plus the optional
+//!   density diffusion (delta-SPH) on medium-medium pairs:
+//!   `δ h c0 Σ_j ψ_ij·∇_i W_ij V_j`, `ψ_ij = 2 (ρ_j - ρ_i - ρ^H_ji) (x_j - x_i)/|x_ij|²`, where
+//!   the hydrostatic part `ρ^H_ji` is zero for Molteni & Colagrossi (2009), Comput. Phys.
+//!   Commun. 180, 861-872, eq. (9), and `ρ0 ((1 + ρ0 g·(x_j - x_i)/B)^(1/γ) - 1)` (linearised
+//!   here) for Fourtakas, van Rijt, Rogers et al. (2019), Comput. Fluids 190, 346-361, eq. (10).
+//!   Wall neighbours take the Adami pressure and density of `walls_adami2012`.
+
+use super::viscosity::monaghan_pi;
+use crate::kernels::CubicSpline;
+use crate::math::{Real, Vec3};
+use crate::neighbors::CellList;
+use crate::particles::Kind;
+use crate::scenario::build::WaterModel;
+use crate::scenario::schema::Diffusion;
+
+/// Read-only view of the particle fields a water pass reads.
+pub struct WaterView<'a> {
+    pub kernel: CubicSpline,
+    pub water: WaterModel,
+    pub gravity: Vec3,
+    pub no_slip: bool,
+    pub kind: &'a [Kind],
+    pub pos: &'a [Vec3],
+    pub vel: &'a [Vec3],
+    /// Velocity a neighbour shows in the viscous term (the ghost velocity for no-slip walls).
+    pub visc_vel: &'a [Vec3],
+    pub rho: &'a [Real],
+    /// Sound speed of each particle (m/s), computed once per step.
+    pub sound: &'a [Real],
+    pub mass: &'a [Real],
+    pub pressure: &'a [Real],
+}
+
+/// Momentum (pressure and viscosity) and gravity for medium particle `i`; also returns the
+/// number of neighbours inside the support (for the interaction count).
+#[inline]
+pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u32) {
+    let w = &v.water;
+    let h = v.kernel.h;
+    let (vi, rhoi) = (v.vel[i], v.rho[i]);
+    let pi_term = v.pressure[i] / (rhoi * rhoi);
+    let ci = v.sound[i];
+    let mut acc = Vec3::zeros();
+    let mut pairs = 0u32;
+    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+        pairs += 1;
+        let rhoj = v.rho[j];
+        let mut coef = pi_term + v.pressure[j] / (rhoj * rhoj);
+        if v.kind[j] != Kind::Wall || v.no_slip {
+            let vij = vi - v.visc_vel[j];
+            coef += monaghan_pi(w.alpha, w.beta, h, &vij, &xij, r, 0.5 * (ci + v.sound[j]), 0.5 * (rhoi + rhoj));
+        }
+        acc -= v.kernel.grad(&xij, r) * (v.mass[j] * coef);
+    });
+    (acc + v.gravity, pairs)
+}
+
+/// Continuity and density diffusion for medium particle `i`.
+#[inline]
+pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
+    let w = &v.water;
+    let (vi, rhoi) = (v.vel[i], v.rho[i]);
+    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0;
+    let fourtakas = w.diffusion == Diffusion::Fourtakas;
+    let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
+    let mut drho = 0.0;
+    let mut diff = 0.0;
+    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+        let grad = v.kernel.grad(&xij, r);
+        drho += v.mass[j] * (vi - v.vel[j]).dot(&grad);
+        if diffusion && v.kind[j] == Kind::Medium && r > 0.0 {
+            // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
+            let hydro = if fourtakas { -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq } else { 0.0 };
+            let rhoj = v.rho[j];
+            diff += -2.0 * (rhoj - rhoi - hydro) * xij.dot(&grad) / (r * r) * v.mass[j] / rhoj;
+        }
+    });
+    drho + w.delta * v.kernel.h * w.eos.c0 * diff
+}

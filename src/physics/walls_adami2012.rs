@@ -1,0 +1,47 @@
+//! Generalised wall boundary of Adami, Hu, Adams (2012), J. Comput. Phys. 231, 7057-7075,
+//! eqs. (22)-(23): a fixed wall particle `w` takes the pressure and (for no-slip) the velocity
+//! extrapolated from its medium neighbours `f`:
+//! `p_w = (Σ_f p_f W_wf + (g - a_w)·Σ_f ρ_f (x_w - x_f) W_wf) / Σ_f W_wf`,
+//! `ṽ_w = Σ_f v_f W_wf / Σ_f W_wf`, and the ghost velocity `2 v_w - ṽ_w` in the viscous term.
+
+use crate::math::{Real, Vec3};
+
+/// Running sums over the medium neighbours of one wall particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WallSums {
+    pub w: Real,
+    pub p_w: Real,
+    pub rho_x_w: Vec3,
+    pub v_w: Vec3,
+}
+
+impl WallSums {
+    /// Adds medium neighbour `f` with kernel value `w`, pressure `p`, density `rho`,
+    /// separation `x_wf = x_w - x_f` and velocity `v`.
+    #[inline]
+    pub fn add(&mut self, w: Real, p: Real, rho: Real, x_wf: &Vec3, v: &Vec3) {
+        self.w += w;
+        self.p_w += p * w;
+        self.rho_x_w += x_wf * (rho * w);
+        self.v_w += v * w;
+    }
+
+    /// Extrapolated wall pressure for a fixed wall (`a_w = 0`), clamped at zero so that the
+    /// wall never pulls the medium (a free surface sliding along a wall would otherwise stick).
+    /// Zero if the wall particle has no medium neighbour.
+    pub fn pressure(&self, gravity: &Vec3) -> Real {
+        if self.w <= 0.0 {
+            return 0.0;
+        }
+        ((self.p_w + gravity.dot(&self.rho_x_w)) / self.w).max(0.0)
+    }
+
+    /// Ghost velocity for a no-slip fixed wall: `-ṽ_w` (wall velocity zero).
+    pub fn no_slip_velocity(&self) -> Vec3 {
+        if self.w <= 0.0 {
+            Vec3::zeros()
+        } else {
+            -self.v_w / self.w
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Builds the particles of a scene from its validated scenario: blocks of medium on the lattice
+//! of spacing Δd (positions `min + (k + ½) Δd`), tanks of wall particles outside their inner box.
+
+use super::schema::{self, Scenario, Slip};
+use crate::kernels::CubicSpline;
+use crate::math::{Real, Vec3};
+use crate::neighbors::Domain;
+use crate::particles::{Kind, Particles};
+use crate::physics::eos::Tait;
+
+/// Water as the solver needs it.
+#[derive(Clone, Copy, Debug)]
+pub struct WaterModel {
+    pub eos: Tait,
+    pub alpha: Real,
+    pub beta: Real,
+    pub diffusion: schema::Diffusion,
+    pub delta: Real,
+}
+
+/// A block as built (for observers that measure against its initial geometry).
+#[derive(Clone, Debug)]
+pub struct BlockInfo {
+    pub name: String,
+    pub material: u16,
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+/// Everything a run starts from.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    pub particles: Particles,
+    pub domain: Domain,
+    /// Initial particle spacing Δd (m).
+    pub dx: Real,
+    pub kernel: CubicSpline,
+    pub gravity: Vec3,
+    pub water: Option<WaterModel>,
+    pub slip: Slip,
+    /// Material names by index; walls are the last entry, "wall".
+    pub material_names: Vec<String>,
+    pub blocks: Vec<BlockInfo>,
+}
+
+fn v3(a: &[f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+fn count(len: Real, dx: Real) -> usize {
+    ((len / dx) + 1e-6).floor().max(0.0) as usize
+}
+
+impl Scene {
+    pub fn build(s: &Scenario) -> Result<Scene, String> {
+        let dx = s.numerics.spacing;
+        let h = s.numerics.h_factor * dx;
+        let domain = Domain { min: v3(&s.domain.min), max: v3(&s.domain.max), periodic: s.domain.periodic };
+        let gravity = v3(&s.gravity);
+        let water = s.materials.iter().find_map(|m| match m {
+            schema::Material::Water(w) => Some(WaterModel {
+                eos: Tait { rho0: w.density, c0: w.sound_speed, gamma: w.gamma },
+                alpha: w.viscosity_alpha,
+                beta: w.viscosity_beta,
+                diffusion: w.diffusion,
+                delta: w.diffusion_delta,
+            }),
+        });
+        let mut material_names: Vec<String> = s.materials.iter().map(|m| m.name().to_string()).collect();
+        let wall_material = material_names.len() as u16;
+        material_names.push("wall".into());
+        let mut p = Particles::default();
+        for b in &s.blocks {
+            let mat = s.materials.iter().position(|m| m.name() == b.material).ok_or("unknown material")? as u16;
+            let (lo, hi) = (v3(&b.min), v3(&b.max));
+            let n: Vec<usize> = (0..3).map(|a| count(hi[a] - lo[a], dx)).collect();
+            let top = hi.y;
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
+                        let (rho, pressure) = match (&water, b.hydrostatic) {
+                            (Some(w), true) => {
+                                let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
+                                (w.eos.density(ph), ph)
+                            }
+                            (Some(w), false) => (w.eos.rho0, 0.0),
+                            (None, _) => return Err("a block needs a water material".into()),
+                        };
+                        p.push(Kind::Medium, mat, u32::MAX, x, rho, rho * dx * dx * dx, pressure);
+                    }
+                }
+            }
+        }
+        let wall_rho = water.map(|w| w.eos.rho0).unwrap_or(1000.0);
+        for t in &s.walls {
+            add_tank(&mut p, t, &domain, dx, wall_material, wall_rho);
+        }
+        if p.is_empty() {
+            return Err("the scene has no particles".into());
+        }
+        let slip = s.walls.first().map(|t| t.slip).unwrap_or_default();
+        let blocks = s
+            .blocks
+            .iter()
+            .map(|b| BlockInfo {
+                name: b.name.clone(),
+                material: s.materials.iter().position(|m| m.name() == b.material).unwrap_or(0) as u16,
+                min: v3(&b.min),
+                max: v3(&b.max),
+            })
+            .collect();
+        Ok(Scene {
+            name: s.name.clone(),
+            particles: p,
+            domain,
+            dx,
+            kernel: CubicSpline::new(h),
+            gravity,
+            water,
+            slip,
+            material_names,
+            blocks,
+        })
+    }
+
+    pub fn block(&self, name: &str) -> Option<&BlockInfo> {
+        self.blocks.iter().find(|b| b.name == name)
+    }
+}
+
+/// Wall particles on the lattice continued outside the tank's inner box, `layers` deep on each
+/// closed face (corners included); periodic axes span the domain and carry no wall.
+fn add_tank(p: &mut Particles, t: &schema::Tank, domain: &Domain, dx: Real, material: u16, rho: Real) {
+    let names = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
+    let pad = t.layers as Real * dx;
+    let mut inner_lo = v3(&t.min);
+    let mut inner_hi = v3(&t.max);
+    let mut lo = inner_lo;
+    let mut hi = inner_hi;
+    for a in 0..3 {
+        if domain.periodic[a] {
+            inner_lo[a] = domain.min[a];
+            inner_hi[a] = domain.max[a];
+            lo[a] = domain.min[a];
+            hi[a] = domain.max[a];
+            continue;
+        }
+        if !t.open.iter().any(|f| f == names[a][0]) {
+            lo[a] -= pad;
+        }
+        if !t.open.iter().any(|f| f == names[a][1]) {
+            hi[a] += pad;
+        }
+    }
+    let n: Vec<usize> = (0..3).map(|a| count(hi[a] - lo[a], dx)).collect();
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
+                let inside = (0..3).all(|a| x[a] > inner_lo[a] && x[a] < inner_hi[a]);
+                if !inside {
+                    p.push(Kind::Wall, material, u32::MAX, x, rho, rho * dx * dx * dx, 0.0);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,200 @@
+//! The scenario file format. Every key is documented here and, with its unit, in the files of
+//! `scenarios/`. Unknown keys are rejected.
+
+use serde::{Deserialize, Serialize};
+
+/// One scenario file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name (used for the default output folder).
+    pub name: String,
+    /// One line shown by `list`.
+    pub description: String,
+    /// The paper or data the case is checked against.
+    #[serde(default)]
+    pub reference: String,
+    pub numerics: Numerics,
+    /// Gravity (m/s²); y is vertical.
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 3],
+    pub domain: DomainSpec,
+    pub materials: Vec<Material>,
+    #[serde(default)]
+    pub blocks: Vec<Block>,
+    #[serde(default)]
+    pub walls: Vec<Tank>,
+    #[serde(default)]
+    pub observers: Vec<Observer>,
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, -9.81, 0.0]
+}
+
+/// Resolution and time control.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Initial particle spacing Δd (m).
+    pub spacing: f64,
+    /// Smoothing length over spacing, h/Δd (-); the seed uses 1.2.
+    #[serde(default = "default_h_factor")]
+    pub h_factor: f64,
+    /// Courant number (-).
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Simulated end time (s).
+    pub end_time: f64,
+    /// Time between rows of timeseries.csv (s).
+    pub output_interval: f64,
+    /// Time between ParaView snapshots (s); 0 writes only the first and last.
+    #[serde(default)]
+    pub snapshot_interval: f64,
+    /// A particle faster than this stops the run as blown up (m/s); default: the sound speed.
+    #[serde(default)]
+    pub max_speed: Option<f64>,
+}
+
+fn default_h_factor() -> f64 {
+    1.2
+}
+fn default_cfl() -> f64 {
+    0.2
+}
+
+/// The simulation box.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner (m).
+    pub min: [f64; 3],
+    /// Upper corner (m).
+    pub max: [f64; 3],
+    /// Periodic axes [x, y, z]; a periodic length must be a multiple of the spacing.
+    #[serde(default)]
+    pub periodic: [bool; 3],
+}
+
+/// A material, selected by its `model`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "model", rename_all = "kebab-case")]
+pub enum Material {
+    Water(Water),
+}
+
+impl Material {
+    pub fn name(&self) -> &str {
+        match self {
+            Material::Water(w) => &w.name,
+        }
+    }
+}
+
+/// Weakly compressible water: Tait equation of state, Monaghan viscosity, density diffusion.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Water {
+    pub name: String,
+    /// Reference density ρ0 (kg/m³).
+    pub density: f64,
+    /// Numerical sound speed c0 (m/s); at least 10× the largest flow speed.
+    pub sound_speed: f64,
+    /// Tait exponent γ (-).
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Monaghan artificial viscosity α (-).
+    #[serde(default = "default_alpha")]
+    pub viscosity_alpha: f64,
+    /// Monaghan artificial viscosity β (-).
+    #[serde(default)]
+    pub viscosity_beta: f64,
+    /// Density diffusion: none, molteni (Molteni & Colagrossi 2009) or fourtakas (2019).
+    #[serde(default)]
+    pub diffusion: Diffusion,
+    /// Density diffusion coefficient δ (-).
+    #[serde(default = "default_delta")]
+    pub diffusion_delta: f64,
+}
+
+fn default_gamma() -> f64 {
+    7.0
+}
+fn default_alpha() -> f64 {
+    0.02
+}
+fn default_delta() -> f64 {
+    0.1
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Diffusion {
+    #[default]
+    None,
+    Molteni,
+    Fourtakas,
+}
+
+/// A box of medium particles on the lattice of spacing Δd.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    pub name: String,
+    /// Name of a material of `materials`.
+    pub material: String,
+    /// Lower corner (m).
+    pub min: [f64; 3],
+    /// Upper corner (m).
+    pub max: [f64; 3],
+    /// Start from the hydrostatic density of a column whose free surface is `max.y`.
+    #[serde(default)]
+    pub hydrostatic: bool,
+}
+
+/// A tank of fixed wall particles around an inner box, open on the faces listed.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner lower corner (m): the wall's face on the medium side.
+    pub min: [f64; 3],
+    /// Inner upper corner (m).
+    pub max: [f64; 3],
+    /// Layers of wall particles (-); at least 2h/Δd, so 3 at h = 1.2 Δd.
+    #[serde(default = "default_layers")]
+    pub layers: usize,
+    /// Faces without a wall, from "-x", "+x", "-y", "+y", "-z", "+z".
+    #[serde(default)]
+    pub open: Vec<String>,
+    /// free-slip or no-slip.
+    #[serde(default)]
+    pub slip: Slip,
+}
+
+fn default_layers() -> usize {
+    3
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Slip {
+    #[default]
+    FreeSlip,
+    NoSlip,
+}
+
+/// A measurement recorded at every output step, with its metrics and figures.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Observer {
+    /// Particle pressure against `ρ g (H - y)` in a column at rest.
+    HydrostaticPressure {
+        /// The block whose top is the free surface H.
+        block: String,
+    },
+    /// Dam-break surge front and residual height against Martin & Moyce (1952).
+    DamBreak {
+        /// The released column: its x-width is `a`, its back face the back wall.
+        block: String,
+    },
+}

@@ -1,0 +1,183 @@
+//! Checks of a parsed scenario that serde cannot express: signs, ranges, references between
+//! sections, geometry. Each failure is one line naming the key and its value.
+
+use super::schema::*;
+
+fn positive(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("key `{key}` = {v}: must be a positive number"))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("key `{key}` = {v}: must be zero or positive"))
+    }
+}
+
+fn finite3(key: &str, v: &[f64; 3]) -> Result<(), String> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("key `{key}` = {v:?}: must be finite"))
+    }
+}
+
+fn ordered_box(key: &str, min: &[f64; 3], max: &[f64; 3]) -> Result<(), String> {
+    finite3(&format!("{key}.min"), min)?;
+    finite3(&format!("{key}.max"), max)?;
+    for a in 0..3 {
+        if max[a] <= min[a] {
+            return Err(format!("key `{key}.max` = {max:?}: must exceed `{key}.min` = {min:?} on every axis"));
+        }
+    }
+    Ok(())
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+impl Scenario {
+    /// Every check; the first failure is returned.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = &self.numerics;
+        positive("numerics.spacing", n.spacing)?;
+        positive("numerics.h_factor", n.h_factor)?;
+        if n.h_factor > 3.0 {
+            return Err(format!("key `numerics.h_factor` = {}: must be at most 3", n.h_factor));
+        }
+        positive("numerics.cfl", n.cfl)?;
+        if n.cfl > 1.0 {
+            return Err(format!("key `numerics.cfl` = {}: must be at most 1", n.cfl));
+        }
+        positive("numerics.end_time", n.end_time)?;
+        positive("numerics.output_interval", n.output_interval)?;
+        non_negative("numerics.snapshot_interval", n.snapshot_interval)?;
+        if let Some(v) = n.max_speed {
+            positive("numerics.max_speed", v)?;
+        }
+        finite3("gravity", &self.gravity)?;
+        let d = &self.domain;
+        ordered_box("domain", &d.min, &d.max)?;
+        for a in 0..3 {
+            if d.periodic[a] {
+                let cells = (d.max[a] - d.min[a]) / n.spacing;
+                if (cells - cells.round()).abs() > 1e-6 {
+                    return Err(format!(
+                        "key `domain.max` = {:?}: the periodic length along {} ({} m) must be a multiple of numerics.spacing ({} m)",
+                        d.max,
+                        AXES[a],
+                        d.max[a] - d.min[a],
+                        n.spacing
+                    ));
+                }
+            }
+        }
+        self.validate_materials()?;
+        self.validate_geometry()?;
+        for (k, o) in self.observers.iter().enumerate() {
+            let block = match o {
+                Observer::HydrostaticPressure { block } | Observer::DamBreak { block } => block,
+            };
+            if !self.blocks.iter().any(|b| &b.name == block) {
+                return Err(format!("key `observers[{k}].block` = \"{block}\": no block of that name"));
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_materials(&self) -> Result<(), String> {
+        if self.materials.is_empty() {
+            return Err("key `materials`: at least one material is needed".into());
+        }
+        for (k, m) in self.materials.iter().enumerate() {
+            if self.materials[..k].iter().any(|o| o.name() == m.name()) {
+                return Err(format!("key `materials[{k}].name` = \"{}\": used twice", m.name()));
+            }
+            match m {
+                Material::Water(w) => {
+                    positive(&format!("materials[{k}].density"), w.density)?;
+                    positive(&format!("materials[{k}].sound_speed"), w.sound_speed)?;
+                    positive(&format!("materials[{k}].gamma"), w.gamma)?;
+                    non_negative(&format!("materials[{k}].viscosity_alpha"), w.viscosity_alpha)?;
+                    non_negative(&format!("materials[{k}].viscosity_beta"), w.viscosity_beta)?;
+                    non_negative(&format!("materials[{k}].diffusion_delta"), w.diffusion_delta)?;
+                }
+            }
+        }
+        if self.materials.iter().filter(|m| matches!(m, Material::Water(_))).count() > 1 {
+            return Err("key `materials`: only one water material per scene is supported".into());
+        }
+        Ok(())
+    }
+
+    fn validate_geometry(&self) -> Result<(), String> {
+        let d = &self.domain;
+        let dx = self.numerics.spacing;
+        let mut estimate = 0.0;
+        for (k, b) in self.blocks.iter().enumerate() {
+            let key = format!("blocks[{k}]");
+            ordered_box(&key, &b.min, &b.max)?;
+            if !self.materials.iter().any(|m| m.name() == b.material) {
+                return Err(format!("key `{key}.material` = \"{}\": no material of that name", b.material));
+            }
+            for a in 0..3 {
+                if b.min[a] < d.min[a] - 1e-9 || b.max[a] > d.max[a] + 1e-9 {
+                    return Err(format!(
+                        "key `{key}` = {:?}..{:?}: outside the domain {:?}..{:?} along {}",
+                        b.min, b.max, d.min, d.max, AXES[a]
+                    ));
+                }
+            }
+            for (o, other) in self.blocks[..k].iter().enumerate() {
+                if (0..3).all(|a| b.min[a] < other.max[a] - 1e-9 && other.min[a] < b.max[a] - 1e-9) {
+                    return Err(format!("key `{key}` = {:?}..{:?}: overlaps blocks[{o}] (\"{}\")", b.min, b.max, other.name));
+                }
+            }
+            if !self.walls.is_empty() {
+                let inside_a_tank = self.walls.iter().any(|t| {
+                    (0..3).all(|a| d.periodic[a] || (b.min[a] >= t.min[a] - 1e-9 && b.max[a] <= t.max[a] + 1e-9))
+                });
+                if !inside_a_tank {
+                    return Err(format!("key `{key}` = {:?}..{:?}: not inside any tank of `walls`", b.min, b.max));
+                }
+            }
+            estimate += (0..3).map(|a| (b.max[a] - b.min[a]) / dx).product::<f64>();
+        }
+        for (k, t) in self.walls.iter().enumerate() {
+            let key = format!("walls[{k}]");
+            ordered_box(&key, &t.min, &t.max)?;
+            if t.layers == 0 {
+                return Err(format!("key `{key}.layers` = 0: must be at least 1"));
+            }
+            for f in &t.open {
+                if !["-x", "+x", "-y", "+y", "-z", "+z"].contains(&f.as_str()) {
+                    return Err(format!("key `{key}.open` = \"{f}\": faces are -x, +x, -y, +y, -z, +z"));
+                }
+            }
+            let pad = t.layers as f64 * dx;
+            for a in 0..3 {
+                if !d.periodic[a] && (t.min[a] - pad < d.min[a] - 1e-9 || t.max[a] + pad > d.max[a] + 1e-9) {
+                    return Err(format!(
+                        "key `{key}` = {:?}..{:?}: the tank with its {} wall layers leaves the domain along {}",
+                        t.min, t.max, t.layers, AXES[a]
+                    ));
+                }
+            }
+            estimate += (0..3).map(|a| (t.max[a] - t.min[a] + 2.0 * pad) / dx).product::<f64>();
+        }
+        if self.walls.windows(2).any(|w| w[0].slip != w[1].slip) {
+            return Err("key `walls`: all tanks of a scene must share one `slip`".into());
+        }
+        if estimate > 5.0e7 {
+            return Err(format!("key `numerics.spacing` = {dx}: the scene would have about {estimate:.0} particles (limit 5e7)"));
+        }
+        if self.blocks.is_empty() {
+            return Err("key `blocks`: the scene has no medium particles".into());
+        }
+        Ok(())
+    }
+}

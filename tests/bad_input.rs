@@ -1,0 +1,85 @@
+//! Bad input ends with one clear line naming the file, key and value, and exit code 2; a run
+//! that blows up stops with step, time and particle, exit code 3, and keeps its outputs.
+use crate::common::{binary, scenario_path, temp_dir};
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String) {
+    let out = Command::new(binary()).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).to_string())
+}
+
+fn with_file(tag: &str, text: &str) -> String {
+    let d = temp_dir(&format!("bad-{tag}"));
+    let f = d.join("case.toml");
+    std::fs::write(&f, text).unwrap();
+    f.display().to_string()
+}
+
+fn expect_error(args: &[&str], needles: &[&str]) {
+    let (code, err) = run(args);
+    assert_eq!(code, 2, "args {args:?}: stderr {err}");
+    assert_eq!(err.trim().lines().count(), 1, "not one line: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` not in: {err}");
+    }
+}
+
+fn dam_break_text() -> String {
+    std::fs::read_to_string(scenario_path("dam-break")).unwrap()
+}
+
+#[test]
+fn malformed_file() {
+    let f = with_file("malformed", "name = \"x\"\n[numerics\nspacing = 1");
+    expect_error(&["scenario", &f, "--quiet"], &[&f, "line"]);
+}
+
+#[test]
+fn unknown_key() {
+    let f = with_file("unknown", &dam_break_text().replace("cfl = 0.2", "cfl = 0.2\nclf = 0.3"));
+    expect_error(&["scenario", &f, "--quiet"], &[&f, "clf"]);
+}
+
+#[test]
+fn wrong_type() {
+    let f = with_file("type", &dam_break_text().replace("spacing = 0.005715", "spacing = \"fine\""));
+    expect_error(&["scenario", &f, "--quiet"], &[&f, "fine"]);
+}
+
+#[test]
+fn non_positive_density_and_spacing() {
+    let f = scenario_path("dam-break").display().to_string();
+    expect_error(&["scenario", &f, "--quiet", "--set", "materials.0.density=-1000"], &["materials[0].density", "-1000"]);
+    expect_error(&["scenario", &f, "--quiet", "--set", "numerics.spacing=0"], &["numerics.spacing", "= 0"]);
+}
+
+#[test]
+fn block_outside_the_tank() {
+    let f = scenario_path("dam-break").display().to_string();
+    expect_error(&["scenario", &f, "--quiet", "--set", "blocks.0.max=[0.6,0.1143,0.04572]"], &["blocks[0]", "0.6"]);
+}
+
+#[test]
+fn unknown_scenario_name() {
+    expect_error(&["scenario", "no-such-case", "--quiet"], &["no-such-case", "unknown scenario", "dam-break"]);
+}
+
+#[test]
+fn bad_override_syntax() {
+    expect_error(&["scenario", "dam-break", "--quiet", "--set", "numerics.spacing"], &["--set numerics.spacing", "key=value"]);
+}
+
+#[test]
+fn a_blow_up_stops_at_once_and_keeps_the_outputs() {
+    let out = temp_dir("blowup");
+    let o = out.display().to_string();
+    // A runaway-speed limit below what gravity gives in the first steps: the check must fire.
+    let (code, err) = run(&["scenario", "dam-break", "--quiet", "--out", &o, "--set", "numerics.max_speed=0.01"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("blew up at step") && err.contains("particle") && err.contains("runaway"), "{err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(csv.lines().count() >= 2);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"stopped: blew up"), "{summary}");
+}

@@ -1,0 +1,7 @@
+//! One integration test binary (links faster on 2 cores), one module per subject.
+mod bad_input;
+mod common;
+mod determinism;
+mod kernel;
+mod neighbors;
+mod scenarios;
