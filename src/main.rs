@@ -6,7 +6,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "sphpms", version, about = "SPH + PMS validation harness (water, soil, rigid bodies)")]
+#[command(
+    name = "sphpms",
+    version,
+    about = "SPH + PMS validation harness (water, soil, rigid bodies)"
+)]
 struct Cli {
     /// Worker threads (default: all cores; results are identical for any count).
     #[arg(long, global = true)]
@@ -37,7 +41,12 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
-        if n == 0 || rayon::ThreadPoolBuilder::new().num_threads(n).build_global().is_err() {
+        if n == 0
+            || rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build_global()
+                .is_err()
+        {
             eprintln!("error: --threads {n}: must be a positive number");
             return ExitCode::from(2);
         }
@@ -49,7 +58,12 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Scenario { name, out, sets, quiet } => run_scenario(&name, out, &sets, quiet),
+        Command::Scenario {
+            name,
+            out,
+            sets,
+            quiet,
+        } => run_scenario(&name, out, &sets, quiet),
     }
 }
 
@@ -62,7 +76,10 @@ fn run_scenario(name: &str, out: Option<PathBuf>, sets: &[String], quiet: bool) 
         }
     };
     let out = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name));
-    let opts = runner::RunOptions { out: Some(out.clone()), progress: !quiet };
+    let opts = runner::RunOptions {
+        out: Some(out.clone()),
+        progress: !quiet,
+    };
     match runner::run(&loaded, &opts) {
         Ok(r) => {
             for (k, m) in &r.summary.metrics {

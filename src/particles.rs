@@ -51,7 +51,16 @@ impl Particles {
 
     /// Appends one particle at rest.
     #[allow(clippy::too_many_arguments)]
-    pub fn push(&mut self, kind: Kind, material: u16, body: u32, pos: Vec3, rho: Real, mass: Real, pressure: Real) {
+    pub fn push(
+        &mut self,
+        kind: Kind,
+        material: u16,
+        body: u32,
+        pos: Vec3,
+        rho: Real,
+        mass: Real,
+        pressure: Real,
+    ) {
         self.id.push(self.pos.len() as u32);
         self.kind.push(kind);
         self.material.push(material);

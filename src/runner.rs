@@ -35,7 +35,11 @@ pub enum RunError {
     #[error("{0}")]
     Io(String),
     #[error("{file}: {message}; outputs so far are kept in {out}")]
-    BlowUp { file: String, message: String, out: String },
+    BlowUp {
+        file: String,
+        message: String,
+        out: String,
+    },
 }
 
 /// Runs a loaded scenario to its end time.
@@ -44,18 +48,30 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let sc = &loaded.scenario;
     let scene = Scene::build(sc).map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     let mut observers = observe::build(&sc.observers, &scene);
-    let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed).map_err(|m| RunError::Input(format!("{file}: {m}")))?;
+    let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
+        .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     let out = opts.out.as_deref();
     if let Some(dir) = out {
         ensure_writable(dir).map_err(RunError::Io)?;
     }
-    let io = |e: std::io::Error| RunError::Io(format!("{}: {e}", out.map(|d| d.display().to_string()).unwrap_or_default()));
+    let io = |e: std::io::Error| {
+        RunError::Io(format!(
+            "{}: {e}",
+            out.map(|d| d.display().to_string()).unwrap_or_default()
+        ))
+    };
 
-    let mut columns = vec!["time_s".to_string(), "dt_s".into(), "kinetic_energy_J".into(), "max_speed_m_s".into()];
+    let mut columns = vec![
+        "time_s".to_string(),
+        "dt_s".into(),
+        "kinetic_energy_J".into(),
+        "max_speed_m_s".into(),
+    ];
     for o in &observers {
         columns.extend(o.columns());
     }
-    let mut series = TimeSeries::create(out.map(|d| d.join("timeseries.csv")).as_deref(), columns).map_err(io)?;
+    let mut series = TimeSeries::create(out.map(|d| d.join("timeseries.csv")).as_deref(), columns)
+        .map_err(io)?;
     let mut snapshots: Vec<(f64, String)> = Vec::new();
     let n = &sc.numerics;
 
@@ -67,7 +83,11 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let bar = progress_bar(opts.progress, n.end_time);
     let start = Instant::now();
     let mut next_output = n.output_interval;
-    let mut next_snapshot = if n.snapshot_interval > 0.0 { n.snapshot_interval } else { f64::INFINITY };
+    let mut next_snapshot = if n.snapshot_interval > 0.0 {
+        n.snapshot_interval
+    } else {
+        f64::INFINITY
+    };
     let eps = 1e-9 * n.end_time;
     let mut outcome = Ok(());
     while solver.time < n.end_time - eps {
@@ -83,7 +103,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
         if solver.time >= next_snapshot - eps {
             if let Some(dir) = out {
-                vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots).map_err(io)?;
+                vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots)
+                    .map_err(io)?;
             }
             next_snapshot += n.snapshot_interval;
         }
@@ -92,7 +113,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall = start.elapsed().as_secs_f64();
     if let Some(dir) = out {
         if snapshots.last().is_none_or(|s| s.0 < solver.time) {
-            vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots).map_err(io)?;
+            vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots)
+                .map_err(io)?;
         }
     }
 
@@ -106,10 +128,14 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
         Err(b) => format!("stopped: {b}"),
     };
-    metrics.insert("particles_medium".into(), Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"));
+    metrics.insert(
+        "particles_medium".into(),
+        Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"),
+    );
     let summary = summarize(loaded, &solver, metrics, status, wall);
     if let Some(dir) = out {
-        let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Io(e.to_string()))?;
+        let json =
+            serde_json::to_string_pretty(&summary).map_err(|e| RunError::Io(e.to_string()))?;
         atomic_write(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
     }
     match outcome {
@@ -117,16 +143,27 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         Err(b) => Err(RunError::BlowUp {
             file,
             message: b.to_string(),
-            out: out.map(|d| d.display().to_string()).unwrap_or_else(|| "(nowhere)".into()),
+            out: out
+                .map(|d| d.display().to_string())
+                .unwrap_or_else(|| "(nowhere)".into()),
         }),
     }
 }
 
 fn count(s: &Solver, kind: Kind) -> usize {
-    s.scene.particles.kind.iter().filter(|&&k| k == kind).count()
+    s.scene
+        .particles
+        .kind
+        .iter()
+        .filter(|&&k| k == kind)
+        .count()
 }
 
-fn record(series: &mut TimeSeries, s: &Solver, observers: &mut [Box<dyn observe::Observer>]) -> std::io::Result<()> {
+fn record(
+    series: &mut TimeSeries,
+    s: &Solver,
+    observers: &mut [Box<dyn observe::Observer>],
+) -> std::io::Result<()> {
     let p = &s.scene.particles;
     let (mut ke, mut vmax) = (0.0, 0.0f64);
     for i in 0..p.len() {
@@ -148,14 +185,22 @@ fn progress_bar(show: bool, end_time: f64) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent}% of {msg} simulated, ETA {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent}% of {msg} simulated, ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{end_time} s"));
     bar
 }
 
-fn summarize(loaded: &Loaded, s: &Solver, metrics: BTreeMap<String, Metric>, status: String, wall: f64) -> Summary {
+fn summarize(
+    loaded: &Loaded,
+    s: &Solver,
+    metrics: BTreeMap<String, Metric>,
+    status: String,
+    wall: f64,
+) -> Summary {
     let particles = s.scene.particles.len();
     let per_s = |x: f64| if wall > 0.0 { x / wall } else { 0.0 };
     Summary {

@@ -13,7 +13,11 @@ pub struct Metric {
 
 impl Metric {
     pub fn new(value: f64, unit: &str, description: &str) -> Self {
-        Self { value, unit: unit.into(), description: description.into() }
+        Self {
+            value,
+            unit: unit.into(),
+            description: description.into(),
+        }
     }
 }
 

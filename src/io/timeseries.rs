@@ -23,7 +23,11 @@ impl TimeSeries {
             }
             None => None,
         };
-        Ok(Self { columns, rows: Vec::new(), out })
+        Ok(Self {
+            columns,
+            rows: Vec::new(),
+            out,
+        })
     }
 
     pub fn push(&mut self, row: Vec<f64>) -> std::io::Result<()> {

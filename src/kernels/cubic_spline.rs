@@ -15,7 +15,11 @@ pub struct CubicSpline {
 
 impl CubicSpline {
     pub fn new(h: Real) -> Self {
-        Self { h, inv_h: 1.0 / h, alpha: 1.0 / (std::f64::consts::PI * h * h * h) }
+        Self {
+            h,
+            inv_h: 1.0 / h,
+            alpha: 1.0 / (std::f64::consts::PI * h * h * h),
+        }
     }
 
     /// Support radius `2h` (m).

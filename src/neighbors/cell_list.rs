@@ -79,7 +79,10 @@ impl CellList {
         let mut inv_cell = Vec3::zeros();
         for a in 0..3 {
             if len[a] <= 0.0 || !len[a].is_finite() {
-                return Err(format!("domain length along axis {a} is {} m, must be positive", len[a]));
+                return Err(format!(
+                    "domain length along axis {a} is {} m, must be positive",
+                    len[a]
+                ));
             }
             let n = ((len[a] / radius).floor() as usize).max(1);
             if domain.periodic[a] && n < 3 {
@@ -137,7 +140,10 @@ impl CellList {
         let ncell = self.cell_start.len() - 1;
         let mut cell = std::mem::take(&mut self.scratch_cell);
         cell.clear();
-        cell.extend(pos.iter().map(|p| self.cell_index(self.cell_coords(p)) as u32));
+        cell.extend(
+            pos.iter()
+                .map(|p| self.cell_index(self.cell_coords(p)) as u32),
+        );
         self.scratch_cell = cell;
         let counts = &mut self.cell_start;
         counts.iter_mut().for_each(|c| *c = 0);
@@ -155,7 +161,8 @@ impl CellList {
             *slot += 1;
         }
         self.cell_of.clear();
-        self.cell_of.extend(order.iter().map(|&i| self.scratch_cell[i]));
+        self.cell_of
+            .extend(order.iter().map(|&i| self.scratch_cell[i]));
         order
     }
 
@@ -173,7 +180,11 @@ impl CellList {
         let periodic_any = self.domain.periodic.iter().any(|&p| p);
         let mut visit = |s: usize, e: usize| {
             for (j, xj) in pos.iter().enumerate().take(e).skip(s) {
-                let xij = if periodic_any { self.domain.separation(&xi, xj) } else { xi - xj };
+                let xij = if periodic_any {
+                    self.domain.separation(&xi, xj)
+                } else {
+                    xi - xj
+                };
                 let r2 = xij.norm_squared();
                 if r2 < r2max && j != i {
                     f(j, xij, r2.sqrt());
@@ -183,20 +194,30 @@ impl CellList {
         let x_wraps = self.domain.periodic[0] && (c[0] == 0 || c[0] + 1 == nx);
         let (x_lo, x_hi) = (c[0].saturating_sub(1), (c[0] + 1).min(nx - 1));
         for dz in -1i64..=1 {
-            let Some(z) = self.neighbor_coord(c[2], dz, 2) else { continue };
+            let Some(z) = self.neighbor_coord(c[2], dz, 2) else {
+                continue;
+            };
             for dy in -1i64..=1 {
-                let Some(y) = self.neighbor_coord(c[1], dy, 1) else { continue };
+                let Some(y) = self.neighbor_coord(c[1], dy, 1) else {
+                    continue;
+                };
                 if x_wraps {
                     for dx in -1i64..=1 {
                         if let Some(x) = self.neighbor_coord(c[0], dx, 0) {
                             let cell = self.cell_index([x, y, z]);
-                            visit(self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
+                            visit(
+                                self.cell_start[cell] as usize,
+                                self.cell_start[cell + 1] as usize,
+                            );
                         }
                     }
                 } else {
                     let first = self.cell_index([x_lo, y, z]);
                     let last = self.cell_index([x_hi, y, z]);
-                    visit(self.cell_start[first] as usize, self.cell_start[last + 1] as usize);
+                    visit(
+                        self.cell_start[first] as usize,
+                        self.cell_start[last + 1] as usize,
+                    );
                 }
             }
         }

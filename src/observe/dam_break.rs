@@ -80,23 +80,43 @@ impl DamBreak {
 
 impl Observer for DamBreak {
     fn columns(&self) -> Vec<String> {
-        ["front_m", "residual_height_m", "T", "Z", "tau", "eta"].iter().map(|s| s.to_string()).collect()
+        ["front_m", "residual_height_m", "T", "Z", "tau", "eta"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     }
 
     fn record(&mut self, s: &Solver) -> Vec<f64> {
         let (front, residual) = self.front_and_residual(s);
         let t = s.time;
-        vec![front, residual, t * (2.0 * self.g / self.a).sqrt(), front / self.a, t * (self.g / self.a).sqrt(), residual / self.height]
+        vec![
+            front,
+            residual,
+            t * (2.0 * self.g / self.a).sqrt(),
+            front / self.a,
+            t * (self.g / self.a).sqrt(),
+            residual / self.height,
+        ]
     }
 
-    fn finish(&self, series: &TimeSeries, _s: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String> {
+    fn finish(
+        &self,
+        series: &TimeSeries,
+        _s: &Solver,
+        out: Option<&Path>,
+    ) -> Result<BTreeMap<String, Metric>, String> {
         let col = |n: &str| series.column(n).ok_or(format!("missing column {n}"));
         let (t_big, z, tau, eta) = (col("T")?, col("Z")?, col("tau")?, col("eta")?);
         let front_ref = pairs(MARTIN_MOYCE_FRONT);
-        let resid_ref: Vec<(f64, f64)> = pairs(MARTIN_MOYCE_RESIDUAL).into_iter().filter(|p| p.0 <= TAU_MAX).collect();
+        let resid_ref: Vec<(f64, f64)> = pairs(MARTIN_MOYCE_RESIDUAL)
+            .into_iter()
+            .filter(|p| p.0 <= TAU_MAX)
+            .collect();
         let rms = |refs: &[(f64, f64)], xs: &[f64], ys: &[f64]| -> (Real, Real, usize) {
-            let errs: Vec<(Real, Real)> =
-                refs.iter().filter_map(|&(x, y)| interpolate(xs, ys, x).map(|v| ((v - y) / y, v - y))).collect();
+            let errs: Vec<(Real, Real)> = refs
+                .iter()
+                .filter_map(|&(x, y)| interpolate(xs, ys, x).map(|v| ((v - y) / y, v - y)))
+                .collect();
             let n = errs.len();
             if n < refs.len() {
                 return (Real::NAN, Real::NAN, n);
@@ -108,24 +128,64 @@ impl Observer for DamBreak {
         let (front_rel, front_abs, nf) = rms(&front_ref, &t_big, &z);
         let (res_rel, res_abs, nr) = rms(&resid_ref, &tau, &eta);
         let mut m = BTreeMap::new();
-        let note = |n: usize, total: usize| if n < total { format!(" (NaN: the run covers only {n} of {total} points)") } else { String::new() };
+        let note = |n: usize, total: usize| {
+            if n < total {
+                format!(" (NaN: the run covers only {n} of {total} points)")
+            } else {
+                String::new()
+            }
+        };
         m.insert(
             "front_rms_rel_error".into(),
-            Metric::new(front_rel, "-", &format!("RMS of (Z_sph - Z_exp)/Z_exp over Martin & Moyce's {} front points{}", front_ref.len(), note(nf, front_ref.len()))),
+            Metric::new(
+                front_rel,
+                "-",
+                &format!(
+                    "RMS of (Z_sph - Z_exp)/Z_exp over Martin & Moyce's {} front points{}",
+                    front_ref.len(),
+                    note(nf, front_ref.len())
+                ),
+            ),
         );
-        m.insert("front_rms_error_Z".into(), Metric::new(front_abs, "-", "RMS of Z_sph - Z_exp (Z = x/a)"));
+        m.insert(
+            "front_rms_error_Z".into(),
+            Metric::new(front_abs, "-", "RMS of Z_sph - Z_exp (Z = x/a)"),
+        );
         m.insert(
             "residual_rms_rel_error".into(),
-            Metric::new(res_rel, "-", &format!("RMS of (eta_sph - eta_exp)/eta_exp over the {} points with tau <= 3{}", resid_ref.len(), note(nr, resid_ref.len()))),
+            Metric::new(
+                res_rel,
+                "-",
+                &format!(
+                    "RMS of (eta_sph - eta_exp)/eta_exp over the {} points with tau <= 3{}",
+                    resid_ref.len(),
+                    note(nr, resid_ref.len())
+                ),
+            ),
         );
-        m.insert("residual_rms_error_eta".into(), Metric::new(res_abs, "-", "RMS of eta_sph - eta_exp (eta = h/2a), tau <= 3"));
+        m.insert(
+            "residual_rms_error_eta".into(),
+            Metric::new(
+                res_abs,
+                "-",
+                "RMS of eta_sph - eta_exp (eta = h/2a), tau <= 3",
+            ),
+        );
         if let Some(dir) = out {
             let front = Panel {
                 title: "Surge front".into(),
                 x_label: "T = t sqrt(2g/a)".into(),
                 y_label: "Z = x / a".into(),
                 series: vec![
-                    Series::line("SPH", t_big.iter().copied().zip(z.iter().copied()).filter(|p| p.0 <= 3.6).collect()),
+                    Series::line(
+                        "SPH",
+                        t_big
+                            .iter()
+                            .copied()
+                            .zip(z.iter().copied())
+                            .filter(|p| p.0 <= 3.6)
+                            .collect(),
+                    ),
                     Series::markers("Martin & Moyce 1952", front_ref.clone()),
                 ],
             };
@@ -134,8 +194,17 @@ impl Observer for DamBreak {
                 x_label: "tau = t sqrt(g/a)".into(),
                 y_label: "eta = h / 2a".into(),
                 series: vec![
-                    Series::line("SPH", tau.iter().copied().zip(eta.iter().copied()).collect()),
-                    Series::markers("Martin & Moyce 1952", pairs(MARTIN_MOYCE_RESIDUAL).into_iter().filter(|p| p.0 <= tau.last().copied().unwrap_or(0.0)).collect()),
+                    Series::line(
+                        "SPH",
+                        tau.iter().copied().zip(eta.iter().copied()).collect(),
+                    ),
+                    Series::markers(
+                        "Martin & Moyce 1952",
+                        pairs(MARTIN_MOYCE_RESIDUAL)
+                            .into_iter()
+                            .filter(|p| p.0 <= tau.last().copied().unwrap_or(0.0))
+                            .collect(),
+                    ),
                 ],
             };
             write_figure(&dir.join("dam_break"), &[front, resid])?;

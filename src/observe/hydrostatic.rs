@@ -24,14 +24,23 @@ pub struct HydrostaticPressure {
 impl HydrostaticPressure {
     pub fn new(scene: &Scene, block: &BlockInfo) -> Self {
         let rho0 = scene.water.map(|w| w.eos.rho0).unwrap_or(1000.0);
-        Self { top: block.max.y, cutoff: block.max.y - 2.0 * scene.kernel.h, rho_g: rho0 * scene.gravity.norm(), material: block.material }
+        Self {
+            top: block.max.y,
+            cutoff: block.max.y - 2.0 * scene.kernel.h,
+            rho_g: rho0 * scene.gravity.norm(),
+            material: block.material,
+        }
     }
 
     /// `(y, p)` of the measured particles.
     fn samples(&self, s: &Solver) -> Vec<(Real, Real)> {
         let p = &s.scene.particles;
         let mut v: Vec<(u32, Real, Real)> = (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == self.material && p.pos[i].y < self.cutoff)
+            .filter(|&i| {
+                p.kind[i] == Kind::Medium
+                    && p.material[i] == self.material
+                    && p.pos[i].y < self.cutoff
+            })
             .map(|i| (p.id[i], p.pos[i].y, p.pressure[i]))
             .collect();
         v.sort_by_key(|e| e.0);
@@ -46,7 +55,11 @@ impl HydrostaticPressure {
             num += (p - exact) * (p - exact);
             den += exact * exact;
         }
-        let l2 = if den > 0.0 { (num / den).sqrt() } else { Real::NAN };
+        let l2 = if den > 0.0 {
+            (num / den).sqrt()
+        } else {
+            Real::NAN
+        };
         let n = samples.len() as Real;
         let my = samples.iter().map(|s| s.0).sum::<Real>() / n;
         let mp = samples.iter().map(|s| s.1).sum::<Real>() / n;
@@ -67,7 +80,12 @@ impl Observer for HydrostaticPressure {
         vec![a, b]
     }
 
-    fn finish(&self, _series: &TimeSeries, s: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String> {
+    fn finish(
+        &self,
+        _series: &TimeSeries,
+        s: &Solver,
+        out: Option<&Path>,
+    ) -> Result<BTreeMap<String, Metric>, String> {
         let samples = self.samples(s);
         let (l2, grad) = self.errors(&samples);
         let mut m = BTreeMap::new();
@@ -77,7 +95,11 @@ impl Observer for HydrostaticPressure {
         );
         m.insert(
             "pressure_gradient_error".into(),
-            Metric::new(grad, "-", "relative error of the least-squares pressure gradient against -rho g at the end"),
+            Metric::new(
+                grad,
+                "-",
+                "relative error of the least-squares pressure gradient against -rho g at the end",
+            ),
         );
         if let Some(dir) = out {
             let depth_max = samples.iter().map(|s| self.top - s.0).fold(0.0, Real::max);
@@ -86,8 +108,17 @@ impl Observer for HydrostaticPressure {
                 x_label: "depth H - y (m)".into(),
                 y_label: "pressure (kPa)".into(),
                 series: vec![
-                    Series::markers("SPH particles", samples.iter().map(|&(y, p)| (self.top - y, p / 1e3)).collect()),
-                    Series::line("exact  rho g (H - y)", vec![(0.0, 0.0), (depth_max, self.rho_g * depth_max / 1e3)]),
+                    Series::markers(
+                        "SPH particles",
+                        samples
+                            .iter()
+                            .map(|&(y, p)| (self.top - y, p / 1e3))
+                            .collect(),
+                    ),
+                    Series::line(
+                        "exact  rho g (H - y)",
+                        vec![(0.0, 0.0), (depth_max, self.rho_g * depth_max / 1e3)],
+                    ),
                 ],
             };
             write_figure(&dir.join("pressure_profile"), &[panel])?;

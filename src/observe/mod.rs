@@ -19,7 +19,12 @@ pub trait Observer {
     /// The values of those columns now.
     fn record(&mut self, solver: &Solver) -> Vec<f64>;
     /// Metrics from the whole series (and the final state); figures go to `out` if given.
-    fn finish(&self, series: &TimeSeries, solver: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String>;
+    fn finish(
+        &self,
+        series: &TimeSeries,
+        solver: &Solver,
+        out: Option<&Path>,
+    ) -> Result<BTreeMap<String, Metric>, String>;
 }
 
 /// The observers a scenario names, bound to its scene.
@@ -28,9 +33,15 @@ pub fn build(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>>
         .map(|o| -> Box<dyn Observer> {
             match o {
                 schema::Observer::HydrostaticPressure { block } => {
-                    Box::new(hydrostatic::HydrostaticPressure::new(scene, scene.block(block).expect("validated")))
+                    Box::new(hydrostatic::HydrostaticPressure::new(
+                        scene,
+                        scene.block(block).expect("validated"),
+                    ))
                 }
-                schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(scene, scene.block(block).expect("validated"))),
+                schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(
+                    scene,
+                    scene.block(block).expect("validated"),
+                )),
             }
         })
         .collect()

@@ -53,7 +53,16 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
         let mut coef = pi_term + v.pressure[j] / (rhoj * rhoj);
         if v.kind[j] != Kind::Wall || v.no_slip {
             let vij = vi - v.visc_vel[j];
-            coef += monaghan_pi(w.alpha, w.beta, h, &vij, &xij, r, 0.5 * (ci + v.sound[j]), 0.5 * (rhoi + rhoj));
+            coef += monaghan_pi(
+                w.alpha,
+                w.beta,
+                h,
+                &vij,
+                &xij,
+                r,
+                0.5 * (ci + v.sound[j]),
+                0.5 * (rhoi + rhoj),
+            );
         }
         acc -= v.kernel.grad(&xij, r) * (v.mass[j] * coef);
     });
@@ -75,7 +84,11 @@ pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
         drho += v.mass[j] * (vi - v.vel[j]).dot(&grad);
         if diffusion && v.kind[j] == Kind::Medium && r > 0.0 {
             // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
-            let hydro = if fourtakas { -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq } else { 0.0 };
+            let hydro = if fourtakas {
+                -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq
+            } else {
+                0.0
+            };
             let rhoj = v.rho[j];
             diff += -2.0 * (rhoj - rhoi - hydro) * xij.dot(&grad) / (r * r) * v.mass[j] / rhoj;
         }

@@ -7,7 +7,16 @@ use crate::math::{Real, Vec3};
 /// zero for receding ones.
 #[inline]
 #[allow(clippy::too_many_arguments)]
-pub fn monaghan_pi(alpha: Real, beta: Real, h: Real, vij: &Vec3, xij: &Vec3, r: Real, c_mean: Real, rho_mean: Real) -> Real {
+pub fn monaghan_pi(
+    alpha: Real,
+    beta: Real,
+    h: Real,
+    vij: &Vec3,
+    xij: &Vec3,
+    r: Real,
+    c_mean: Real,
+    rho_mean: Real,
+) -> Real {
     let vx = vij.dot(xij);
     if vx >= 0.0 {
         return 0.0;

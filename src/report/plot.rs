@@ -23,10 +23,18 @@ pub struct Series {
 
 impl Series {
     pub fn line(label: &str, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, style: Style::Line }
+        Self {
+            label: label.into(),
+            points,
+            style: Style::Line,
+        }
     }
     pub fn markers(label: &str, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), points, style: Style::Markers }
+        Self {
+            label: label.into(),
+            points,
+            style: Style::Markers,
+        }
     }
 }
 
@@ -62,13 +70,19 @@ pub fn write_figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
     let size = (640 * panels.len().max(1) as u32, 480);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels).map_err(|e| format!("{}: {e}", png.display()))?;
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels).map_err(|e| format!("{}: {e}", svg.display()))?;
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels)
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels)
+        .map_err(|e| format!("{}: {e}", svg.display()))?;
     Ok(())
 }
 
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
-    let pts = panel.series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite());
+    let pts = panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|(x, y)| x.is_finite() && y.is_finite());
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(x, y) in pts {
         x0 = x0.min(x);
@@ -80,13 +94,20 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         return ((0.0, 1.0), (0.0, 1.0));
     }
     let pad = |a: f64, b: f64| {
-        let d = if b > a { 0.05 * (b - a) } else { 0.5 * a.abs().max(1e-12) };
+        let d = if b > a {
+            0.05 * (b - a)
+        } else {
+            0.5 * a.abs().max(1e-12)
+        };
         (a - d, b + d)
     };
     (pad(x0, x1), pad(y0, y1))
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, panels: &[Panel]) -> Result<(), String>
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    panels: &[Panel],
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -112,13 +133,20 @@ where
             .map_err(|e| e.to_string())?;
         for (k, s) in panel.series.iter().enumerate() {
             let color = COLORS[k % COLORS.len()];
-            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
             match s.style {
                 Style::Line => chart
                     .draw_series(LineSeries::new(pts, color.stroke_width(2)))
                     .map_err(|e| e.to_string())?
                     .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))),
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    }),
                 Style::Markers => chart
                     .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
                     .map_err(|e| e.to_string())?

@@ -56,30 +56,45 @@ impl Scene {
     pub fn build(s: &Scenario) -> Result<Scene, String> {
         let dx = s.numerics.spacing;
         let h = s.numerics.h_factor * dx;
-        let domain = Domain { min: v3(&s.domain.min), max: v3(&s.domain.max), periodic: s.domain.periodic };
+        let domain = Domain {
+            min: v3(&s.domain.min),
+            max: v3(&s.domain.max),
+            periodic: s.domain.periodic,
+        };
         let gravity = v3(&s.gravity);
+        #[allow(clippy::unnecessary_find_map)] // more models join `Material` with the soil
         let water = s.materials.iter().find_map(|m| match m {
             schema::Material::Water(w) => Some(WaterModel {
-                eos: Tait { rho0: w.density, c0: w.sound_speed, gamma: w.gamma },
+                eos: Tait {
+                    rho0: w.density,
+                    c0: w.sound_speed,
+                    gamma: w.gamma,
+                },
                 alpha: w.viscosity_alpha,
                 beta: w.viscosity_beta,
                 diffusion: w.diffusion,
                 delta: w.diffusion_delta,
             }),
         });
-        let mut material_names: Vec<String> = s.materials.iter().map(|m| m.name().to_string()).collect();
+        let mut material_names: Vec<String> =
+            s.materials.iter().map(|m| m.name().to_string()).collect();
         let wall_material = material_names.len() as u16;
         material_names.push("wall".into());
         let mut p = Particles::default();
         for b in &s.blocks {
-            let mat = s.materials.iter().position(|m| m.name() == b.material).ok_or("unknown material")? as u16;
+            let mat = s
+                .materials
+                .iter()
+                .position(|m| m.name() == b.material)
+                .ok_or("unknown material")? as u16;
             let (lo, hi) = (v3(&b.min), v3(&b.max));
             let n: Vec<usize> = (0..3).map(|a| count(hi[a] - lo[a], dx)).collect();
             let top = hi.y;
             for k in 0..n[2] {
                 for j in 0..n[1] {
                     for i in 0..n[0] {
-                        let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
+                        let x =
+                            lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                         let (rho, pressure) = match (&water, b.hydrostatic) {
                             (Some(w), true) => {
                                 let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
@@ -88,7 +103,15 @@ impl Scene {
                             (Some(w), false) => (w.eos.rho0, 0.0),
                             (None, _) => return Err("a block needs a water material".into()),
                         };
-                        p.push(Kind::Medium, mat, u32::MAX, x, rho, rho * dx * dx * dx, pressure);
+                        p.push(
+                            Kind::Medium,
+                            mat,
+                            u32::MAX,
+                            x,
+                            rho,
+                            rho * dx * dx * dx,
+                            pressure,
+                        );
                     }
                 }
             }
@@ -106,7 +129,11 @@ impl Scene {
             .iter()
             .map(|b| BlockInfo {
                 name: b.name.clone(),
-                material: s.materials.iter().position(|m| m.name() == b.material).unwrap_or(0) as u16,
+                material: s
+                    .materials
+                    .iter()
+                    .position(|m| m.name() == b.material)
+                    .unwrap_or(0) as u16,
                 min: v3(&b.min),
                 max: v3(&b.max),
             })
@@ -132,7 +159,14 @@ impl Scene {
 
 /// Wall particles on the lattice continued outside the tank's inner box, `layers` deep on each
 /// closed face (corners included); periodic axes span the domain and carry no wall.
-fn add_tank(p: &mut Particles, t: &schema::Tank, domain: &Domain, dx: Real, material: u16, rho: Real) {
+fn add_tank(
+    p: &mut Particles,
+    t: &schema::Tank,
+    domain: &Domain,
+    dx: Real,
+    material: u16,
+    rho: Real,
+) {
     let names = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
     let pad = t.layers as Real * dx;
     let mut inner_lo = v3(&t.min);
@@ -161,7 +195,15 @@ fn add_tank(p: &mut Particles, t: &schema::Tank, domain: &Domain, dx: Real, mate
                 let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                 let inside = (0..3).all(|a| x[a] > inner_lo[a] && x[a] < inner_hi[a]);
                 if !inside {
-                    p.push(Kind::Wall, material, u32::MAX, x, rho, rho * dx * dx * dx, 0.0);
+                    p.push(
+                        Kind::Wall,
+                        material,
+                        u32::MAX,
+                        x,
+                        rho,
+                        rho * dx * dx * dx,
+                        0.0,
+                    );
                 }
             }
         }

@@ -21,7 +21,10 @@ pub struct InputError {
 
 impl InputError {
     pub fn new(file: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { file: file.into(), message: message.into() }
+        Self {
+            file: file.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -36,19 +39,31 @@ pub struct Loaded {
 /// Reads, overrides, parses and validates a scenario file.
 pub fn load(path: &Path, sets: &[String]) -> Result<Loaded, InputError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| InputError::new(&file, format!("cannot read: {e}")))?;
-    load_str(&text, &file, sets).map(|(scenario, resolved)| Loaded { scenario, resolved, path: path.to_path_buf() })
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::new(&file, format!("cannot read: {e}")))?;
+    load_str(&text, &file, sets).map(|(scenario, resolved)| Loaded {
+        scenario,
+        resolved,
+        path: path.to_path_buf(),
+    })
 }
 
 /// Parses scenario text (`file` names it in errors).
-pub fn load_str(text: &str, file: &str, sets: &[String]) -> Result<(Scenario, toml::Value), InputError> {
-    let mut value: toml::Value = toml::from_str(text).map_err(|e| InputError::new(file, one_line_toml_error(text, &e)))?;
+pub fn load_str(
+    text: &str,
+    file: &str,
+    sets: &[String],
+) -> Result<(Scenario, toml::Value), InputError> {
+    let mut value: toml::Value =
+        toml::from_str(text).map_err(|e| InputError::new(file, one_line_toml_error(text, &e)))?;
     for s in sets {
-        overrides::apply(&mut value, s).map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
+        overrides::apply(&mut value, s)
+            .map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
     }
-    let scenario: Scenario = value.clone().try_into().map_err(|e: toml::de::Error| {
-        InputError::new(file, format!("{}", e.message().trim()))
-    })?;
+    let scenario: Scenario = value
+        .clone()
+        .try_into()
+        .map_err(|e: toml::de::Error| InputError::new(file, e.message().trim().to_string()))?;
     scenario.validate().map_err(|m| InputError::new(file, m))?;
     Ok((scenario, value))
 }

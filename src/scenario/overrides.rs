@@ -21,12 +21,17 @@ pub fn apply(root: &mut toml::Value, assignment: &str) -> Result<(), String> {
                     t.insert(seg.to_string(), value);
                     return Ok(());
                 }
-                t.entry(seg.to_string()).or_insert_with(|| toml::Value::Table(Default::default()))
+                t.entry(seg.to_string())
+                    .or_insert_with(|| toml::Value::Table(Default::default()))
             }
             toml::Value::Array(a) => {
-                let idx: usize = seg.parse().map_err(|_| format!("`{seg}` must be an index into an array"))?;
+                let idx: usize = seg
+                    .parse()
+                    .map_err(|_| format!("`{seg}` must be an index into an array"))?;
                 let len = a.len();
-                let slot = a.get_mut(idx).ok_or_else(|| format!("index {idx} out of range (array has {len} items)"))?;
+                let slot = a
+                    .get_mut(idx)
+                    .ok_or_else(|| format!("index {idx} out of range (array has {len} items)"))?;
                 if last {
                     *slot = value;
                     return Ok(());
@@ -41,7 +46,9 @@ pub fn apply(root: &mut toml::Value, assignment: &str) -> Result<(), String> {
 
 fn parse_value(raw: &str) -> toml::Value {
     match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
-        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.to_string())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.to_string())),
         Err(_) => toml::Value::String(raw.to_string()),
     }
 }

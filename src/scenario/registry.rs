@@ -31,24 +31,41 @@ pub fn find_scenario(name_or_path: &str) -> Result<PathBuf, InputError> {
     let known: Vec<String> = list_scenarios().into_iter().map(|(n, _, _)| n).collect();
     Err(InputError::new(
         name_or_path,
-        format!("unknown scenario (known: {})", if known.is_empty() { "none found".into() } else { known.join(", ") }),
+        format!(
+            "unknown scenario (known: {})",
+            if known.is_empty() {
+                "none found".into()
+            } else {
+                known.join(", ")
+            }
+        ),
     ))
 }
 
 /// `(name, path, one-line description)` of every canonical scenario, sorted by name.
 pub fn list_scenarios() -> Vec<(String, PathBuf, String)> {
     for d in scenario_dirs() {
-        let Ok(entries) = std::fs::read_dir(&d) else { continue };
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
         let mut out: Vec<(String, PathBuf, String)> = entries
             .filter_map(|e| e.ok())
             .map(|e| e.path())
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .map(|p| {
-                let name = p.file_stem().unwrap_or_default().to_string_lossy().to_string();
+                let name = p
+                    .file_stem()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .to_string();
                 let description = std::fs::read_to_string(&p)
                     .ok()
                     .and_then(|t| t.parse::<toml::Table>().ok())
-                    .and_then(|t| t.get("description").and_then(|d| d.as_str()).map(str::to_string))
+                    .and_then(|t| {
+                        t.get("description")
+                            .and_then(|d| d.as_str())
+                            .map(str::to_string)
+                    })
                     .unwrap_or_default();
                 (name, p, description)
             })

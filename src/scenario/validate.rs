@@ -1,6 +1,8 @@
 //! Checks of a parsed scenario that serde cannot express: signs, ranges, references between
 //! sections, geometry. Each failure is one line naming the key and its value.
 
+#![allow(clippy::needless_range_loop)] // axis loops index several arrays at once
+
 use super::schema::*;
 
 fn positive(key: &str, v: f64) -> Result<(), String> {
@@ -32,7 +34,9 @@ fn ordered_box(key: &str, min: &[f64; 3], max: &[f64; 3]) -> Result<(), String> 
     finite3(&format!("{key}.max"), max)?;
     for a in 0..3 {
         if max[a] <= min[a] {
-            return Err(format!("key `{key}.max` = {max:?}: must exceed `{key}.min` = {min:?} on every axis"));
+            return Err(format!(
+                "key `{key}.max` = {max:?}: must exceed `{key}.min` = {min:?} on every axis"
+            ));
         }
     }
     Ok(())
@@ -47,7 +51,10 @@ impl Scenario {
         positive("numerics.spacing", n.spacing)?;
         positive("numerics.h_factor", n.h_factor)?;
         if n.h_factor > 3.0 {
-            return Err(format!("key `numerics.h_factor` = {}: must be at most 3", n.h_factor));
+            return Err(format!(
+                "key `numerics.h_factor` = {}: must be at most 3",
+                n.h_factor
+            ));
         }
         positive("numerics.cfl", n.cfl)?;
         if n.cfl > 1.0 {
@@ -83,7 +90,9 @@ impl Scenario {
                 Observer::HydrostaticPressure { block } | Observer::DamBreak { block } => block,
             };
             if !self.blocks.iter().any(|b| &b.name == block) {
-                return Err(format!("key `observers[{k}].block` = \"{block}\": no block of that name"));
+                return Err(format!(
+                    "key `observers[{k}].block` = \"{block}\": no block of that name"
+                ));
             }
         }
         Ok(())
@@ -95,20 +104,35 @@ impl Scenario {
         }
         for (k, m) in self.materials.iter().enumerate() {
             if self.materials[..k].iter().any(|o| o.name() == m.name()) {
-                return Err(format!("key `materials[{k}].name` = \"{}\": used twice", m.name()));
+                return Err(format!(
+                    "key `materials[{k}].name` = \"{}\": used twice",
+                    m.name()
+                ));
             }
             match m {
                 Material::Water(w) => {
                     positive(&format!("materials[{k}].density"), w.density)?;
                     positive(&format!("materials[{k}].sound_speed"), w.sound_speed)?;
                     positive(&format!("materials[{k}].gamma"), w.gamma)?;
-                    non_negative(&format!("materials[{k}].viscosity_alpha"), w.viscosity_alpha)?;
+                    non_negative(
+                        &format!("materials[{k}].viscosity_alpha"),
+                        w.viscosity_alpha,
+                    )?;
                     non_negative(&format!("materials[{k}].viscosity_beta"), w.viscosity_beta)?;
-                    non_negative(&format!("materials[{k}].diffusion_delta"), w.diffusion_delta)?;
+                    non_negative(
+                        &format!("materials[{k}].diffusion_delta"),
+                        w.diffusion_delta,
+                    )?;
                 }
             }
         }
-        if self.materials.iter().filter(|m| matches!(m, Material::Water(_))).count() > 1 {
+        if self
+            .materials
+            .iter()
+            .filter(|m| matches!(m, Material::Water(_)))
+            .count()
+            > 1
+        {
             return Err("key `materials`: only one water material per scene is supported".into());
         }
         Ok(())
@@ -122,7 +146,10 @@ impl Scenario {
             let key = format!("blocks[{k}]");
             ordered_box(&key, &b.min, &b.max)?;
             if !self.materials.iter().any(|m| m.name() == b.material) {
-                return Err(format!("key `{key}.material` = \"{}\": no material of that name", b.material));
+                return Err(format!(
+                    "key `{key}.material` = \"{}\": no material of that name",
+                    b.material
+                ));
             }
             for a in 0..3 {
                 if b.min[a] < d.min[a] - 1e-9 || b.max[a] > d.max[a] + 1e-9 {
@@ -133,16 +160,26 @@ impl Scenario {
                 }
             }
             for (o, other) in self.blocks[..k].iter().enumerate() {
-                if (0..3).all(|a| b.min[a] < other.max[a] - 1e-9 && other.min[a] < b.max[a] - 1e-9) {
-                    return Err(format!("key `{key}` = {:?}..{:?}: overlaps blocks[{o}] (\"{}\")", b.min, b.max, other.name));
+                if (0..3).all(|a| b.min[a] < other.max[a] - 1e-9 && other.min[a] < b.max[a] - 1e-9)
+                {
+                    return Err(format!(
+                        "key `{key}` = {:?}..{:?}: overlaps blocks[{o}] (\"{}\")",
+                        b.min, b.max, other.name
+                    ));
                 }
             }
             if !self.walls.is_empty() {
                 let inside_a_tank = self.walls.iter().any(|t| {
-                    (0..3).all(|a| d.periodic[a] || (b.min[a] >= t.min[a] - 1e-9 && b.max[a] <= t.max[a] + 1e-9))
+                    (0..3).all(|a| {
+                        d.periodic[a]
+                            || (b.min[a] >= t.min[a] - 1e-9 && b.max[a] <= t.max[a] + 1e-9)
+                    })
                 });
                 if !inside_a_tank {
-                    return Err(format!("key `{key}` = {:?}..{:?}: not inside any tank of `walls`", b.min, b.max));
+                    return Err(format!(
+                        "key `{key}` = {:?}..{:?}: not inside any tank of `walls`",
+                        b.min, b.max
+                    ));
                 }
             }
             estimate += (0..3).map(|a| (b.max[a] - b.min[a]) / dx).product::<f64>();
@@ -155,19 +192,25 @@ impl Scenario {
             }
             for f in &t.open {
                 if !["-x", "+x", "-y", "+y", "-z", "+z"].contains(&f.as_str()) {
-                    return Err(format!("key `{key}.open` = \"{f}\": faces are -x, +x, -y, +y, -z, +z"));
+                    return Err(format!(
+                        "key `{key}.open` = \"{f}\": faces are -x, +x, -y, +y, -z, +z"
+                    ));
                 }
             }
             let pad = t.layers as f64 * dx;
             for a in 0..3 {
-                if !d.periodic[a] && (t.min[a] - pad < d.min[a] - 1e-9 || t.max[a] + pad > d.max[a] + 1e-9) {
+                if !d.periodic[a]
+                    && (t.min[a] - pad < d.min[a] - 1e-9 || t.max[a] + pad > d.max[a] + 1e-9)
+                {
                     return Err(format!(
                         "key `{key}` = {:?}..{:?}: the tank with its {} wall layers leaves the domain along {}",
                         t.min, t.max, t.layers, AXES[a]
                     ));
                 }
             }
-            estimate += (0..3).map(|a| (t.max[a] - t.min[a] + 2.0 * pad) / dx).product::<f64>();
+            estimate += (0..3)
+                .map(|a| (t.max[a] - t.min[a] + 2.0 * pad) / dx)
+                .product::<f64>();
         }
         if self.walls.windows(2).any(|w| w[0].slip != w[1].slip) {
             return Err("key `walls`: all tanks of a scene must share one `slip`".into());

@@ -63,7 +63,11 @@ impl Solver {
         let n = scene.particles.len();
         let has_walls = scene.particles.kind.contains(&Kind::Wall);
         if let Some(k) = (0..n).find(|&k| !scene.domain.contains(&scene.particles.pos[k])) {
-            return Err(format!("particle {} at {:?} starts outside the domain", k, scene.particles.pos[k].as_slice()));
+            return Err(format!(
+                "particle {} at {:?} starts outside the domain",
+                k,
+                scene.particles.pos[k].as_slice()
+            ));
         }
         let mut s = Self {
             cells,
@@ -123,7 +127,12 @@ impl Solver {
         if !self.has_walls {
             return;
         }
-        let (kernel, cells, gravity, eos) = (self.scene.kernel, &self.cells, self.scene.gravity, self.water.eos);
+        let (kernel, cells, gravity, eos) = (
+            self.scene.kernel,
+            &self.cells,
+            self.scene.gravity,
+            self.water.eos,
+        );
         let (kind, pos, vel, rho, pr) = (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure);
         par_map(&mut self.wall_sums, |i| {
             let mut s = WallSums::default();
@@ -150,7 +159,13 @@ impl Solver {
         let mut drho = std::mem::take(&mut self.scene.particles.drho);
         {
             let (view, cells) = (self.view(), &self.cells);
-            par_map(&mut drho, |i| if view.kind[i] == Kind::Medium { water_continuity(&view, cells, i) } else { 0.0 });
+            par_map(&mut drho, |i| {
+                if view.kind[i] == Kind::Medium {
+                    water_continuity(&view, cells, i)
+                } else {
+                    0.0
+                }
+            });
         }
         self.scene.particles.drho = drho;
     }
@@ -161,17 +176,25 @@ impl Solver {
         let h = self.scene.kernel.h;
         let p = &mut self.scene.particles;
         // Stage 1.
-        let dt = timestep::cfl_dt(&eos, h, self.cfl, &p.kind, &p.vel, &p.rho, self.amax).min(dt_max);
+        let dt =
+            timestep::cfl_dt(&eos, h, self.cfl, &p.kind, &p.vel, &p.rho, self.amax).min(dt_max);
         let half = 0.5 * dt;
         // Stage 2.
         let domain = self.scene.domain.clone();
         let drho = &p.drho;
-        par_update(&mut p.pos, &mut p.vel, &mut p.rho, &mut p.pressure, &p.kind, |i, x, v, rho, pr| {
-            *rho += drho[i] * half;
-            *pr = eos.pressure(*rho);
-            *x += *v * half;
-            domain.wrap(x);
-        });
+        par_update(
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.rho,
+            &mut p.pressure,
+            &p.kind,
+            |i, x, v, rho, pr| {
+                *rho += drho[i] * half;
+                *pr = eos.pressure(*rho);
+                *x += *v * half;
+                domain.wrap(x);
+            },
+        );
         // Stages 3 and 4.
         self.sort();
         self.walls();
@@ -186,7 +209,13 @@ impl Solver {
             let (view, cells) = (self.view(), &self.cells);
             let mut both: Vec<(Vec3, u32)> = Vec::new();
             both.resize(view.kind.len(), (Vec3::zeros(), 0));
-            par_map(&mut both, |i| if view.kind[i] == Kind::Medium { water_acceleration(&view, cells, i) } else { (Vec3::zeros(), 0) });
+            par_map(&mut both, |i| {
+                if view.kind[i] == Kind::Medium {
+                    water_acceleration(&view, cells, i)
+                } else {
+                    (Vec3::zeros(), 0)
+                }
+            });
             for (k, (a, n)) in both.into_iter().enumerate() {
                 acc[k] = a;
                 pairs[k] = n;
@@ -195,26 +224,46 @@ impl Solver {
         self.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
         self.amax = par_max(acc.len(), |i| acc[i].norm());
         let p = &mut self.scene.particles;
-        par_update(&mut p.pos, &mut p.vel, &mut p.rho, &mut p.pressure, &p.kind, |i, x, v, _, _| {
-            *v += acc[i] * dt;
-            *x += *v * half;
-            domain.wrap(x);
-        });
+        par_update(
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.rho,
+            &mut p.pressure,
+            &p.kind,
+            |i, x, v, _, _| {
+                *v += acc[i] * dt;
+                *x += *v * half;
+                domain.wrap(x);
+            },
+        );
         self.acc = acc;
         self.pairs = pairs;
         // Stage 6.
         self.continuity();
         let p = &mut self.scene.particles;
         let drho = &p.drho;
-        par_update(&mut p.pos, &mut p.vel, &mut p.rho, &mut p.pressure, &p.kind, |i, _, _, rho, pr| {
-            *rho += drho[i] * half;
-            *pr = eos.pressure(*rho);
-        });
+        par_update(
+            &mut p.pos,
+            &mut p.vel,
+            &mut p.rho,
+            &mut p.pressure,
+            &p.kind,
+            |i, _, _, rho, pr| {
+                *rho += drho[i] * half;
+                *pr = eos.pressure(*rho);
+            },
+        );
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
         // Stage 7.
-        timestep::check(&self.scene.particles, &domain, self.max_speed, self.steps, self.time)?;
+        timestep::check(
+            &self.scene.particles,
+            &domain,
+            self.max_speed,
+            self.steps,
+            self.time,
+        )?;
         Ok(dt)
     }
 }

@@ -9,7 +9,10 @@ const CHUNK: usize = 512;
 
 /// `out[i] = f(i)` for every particle, in parallel.
 pub fn par_map<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
-    out.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, o)| *o = f(i));
+    out.par_iter_mut()
+        .with_min_len(CHUNK)
+        .enumerate()
+        .for_each(|(i, o)| *o = f(i));
 }
 
 /// Runs `f(i, x, v, ρ, p)` on every medium particle's state, in parallel.
@@ -36,5 +39,9 @@ pub fn par_update(
 
 /// The largest value of `f(i)` over all particles (exact, so independent of the order).
 pub fn par_max(n: usize, f: impl Fn(usize) -> Real + Sync + Send) -> Real {
-    (0..n).into_par_iter().with_min_len(CHUNK).map(f).reduce(|| 0.0, Real::max)
+    (0..n)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(f)
+        .reduce(|| 0.0, Real::max)
 }

@@ -9,8 +9,22 @@ use crate::physics::eos::Tait;
 /// CFL condition (Monaghan 1992; Morris et al. 1997):
 /// `dt = CFL · min( h / (c + |v|)_max , sqrt(h / |a|_max) )` over the medium particles.
 /// `amax` is the largest acceleration of the previous step (m/s²).
-pub fn cfl_dt(eos: &Tait, h: Real, cfl: Real, kind: &[Kind], vel: &[Vec3], rho: &[Real], amax: Real) -> Real {
-    let signal = par_max(kind.len(), |i| if kind[i] == Kind::Medium { eos.sound_speed(rho[i]) + vel[i].norm() } else { 0.0 });
+pub fn cfl_dt(
+    eos: &Tait,
+    h: Real,
+    cfl: Real,
+    kind: &[Kind],
+    vel: &[Vec3],
+    rho: &[Real],
+    amax: Real,
+) -> Real {
+    let signal = par_max(kind.len(), |i| {
+        if kind[i] == Kind::Medium {
+            eos.sound_speed(rho[i]) + vel[i].norm()
+        } else {
+            0.0
+        }
+    });
     let mut dt = h / signal.max(1e-12);
     if amax > 0.0 {
         dt = dt.min((h / amax).sqrt());
@@ -32,17 +46,30 @@ pub struct BlowUp {
 }
 
 /// First sign of a blow-up, reported for the lowest particle id so that it is deterministic.
-pub fn check(p: &Particles, domain: &Domain, max_speed: Real, step: u64, time: Real) -> Result<(), BlowUp> {
+pub fn check(
+    p: &Particles,
+    domain: &Domain,
+    max_speed: Real,
+    step: u64,
+    time: Real,
+) -> Result<(), BlowUp> {
     let mut worst: Option<(u32, String)> = None;
     for i in 0..p.len() {
         if p.kind[i] != Kind::Medium {
             continue;
         }
         let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);
-        let what = if !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite()) && rho.is_finite()) {
+        let what = if !(x.iter().all(|c| c.is_finite())
+            && v.iter().all(|c| c.is_finite())
+            && rho.is_finite())
+        {
             Some("has a non-finite position, velocity or density (NaN)".to_string())
         } else if v.norm() > max_speed {
-            Some(format!("moves at {:.3} m/s, above the runaway limit {:.3} m/s", v.norm(), max_speed))
+            Some(format!(
+                "moves at {:.3} m/s, above the runaway limit {:.3} m/s",
+                v.norm(),
+                max_speed
+            ))
         } else if !domain.contains(x) {
             Some("left the domain".to_string())
         } else if rho <= 0.0 {
@@ -60,7 +87,13 @@ pub fn check(p: &Particles, domain: &Domain, max_speed: Real, step: u64, time: R
         None => Ok(()),
         Some((id, what)) => {
             let k = p.id.iter().position(|&q| q == id).unwrap_or(0);
-            Err(BlowUp { step, time, id, pos: [p.pos[k].x, p.pos[k].y, p.pos[k].z], what })
+            Err(BlowUp {
+                step,
+                time,
+                id,
+                pos: [p.pos[k].x, p.pos[k].y, p.pos[k].z],
+                what,
+            })
         }
     }
 }

@@ -36,7 +36,8 @@ fn kernel_integrates_to_one() {
     for i in 0..n {
         for j in 0..n {
             for l in 0..n {
-                let x = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, l as f64 + 0.5) * d - Vec3::repeat(k.support());
+                let x = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, l as f64 + 0.5) * d
+                    - Vec3::repeat(k.support());
                 sum += k.w(x.norm()) * d * d * d;
             }
         }
@@ -47,7 +48,12 @@ fn kernel_integrates_to_one() {
 #[test]
 fn gradient_is_antisymmetric_and_the_derivative_of_w() {
     let k = CubicSpline::new(0.3);
-    for &(x, y, z) in &[(0.1, 0.05, -0.2), (0.31, 0.0, 0.2), (-0.05, 0.4, 0.1), (0.0, 0.0, 0.59)] {
+    for &(x, y, z) in &[
+        (0.1, 0.05, -0.2),
+        (0.31, 0.0, 0.2),
+        (-0.05, 0.4, 0.1),
+        (0.0, 0.0, 0.59),
+    ] {
         let xij = Vec3::new(x, y, z);
         let r = xij.norm();
         let g = k.grad(&xij, r);

@@ -3,7 +3,9 @@ use std::path::PathBuf;
 
 /// Path of a canonical scenario file.
 pub fn scenario_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(format!("{name}.toml"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{name}.toml"))
 }
 
 /// A fresh empty folder under the target directory.

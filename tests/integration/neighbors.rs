@@ -6,7 +6,9 @@ use sphpms::neighbors::{brute_force, CellList, Domain};
 
 fn cloud(seed: &[(f64, f64, f64)], domain: &Domain) -> Vec<Vec3> {
     let l = domain.length();
-    seed.iter().map(|&(a, b, c)| domain.min + Vec3::new(a * l.x, b * l.y, c * l.z)).collect()
+    seed.iter()
+        .map(|&(a, b, c)| domain.min + Vec3::new(a * l.x, b * l.y, c * l.z))
+        .collect()
 }
 
 fn check(domain: Domain, pos: Vec<Vec3>, radius: f64) {
@@ -38,7 +40,11 @@ proptest! {
 
 #[test]
 fn periodic_neighbours_wrap_around() {
-    let domain = Domain { min: Vec3::zeros(), max: Vec3::new(1.0, 1.0, 1.0), periodic: [true, false, false] };
+    let domain = Domain {
+        min: Vec3::zeros(),
+        max: Vec3::new(1.0, 1.0, 1.0),
+        periodic: [true, false, false],
+    };
     let pos = vec![Vec3::new(0.02, 0.5, 0.5), Vec3::new(0.97, 0.5, 0.5)];
     let mut cells = CellList::new(domain, 0.1).unwrap();
     let order = cells.sort(&pos);
@@ -51,6 +57,10 @@ fn periodic_neighbours_wrap_around() {
 
 #[test]
 fn too_short_periodic_axis_is_an_error() {
-    let domain = Domain { min: Vec3::zeros(), max: Vec3::new(1.0, 1.0, 0.25), periodic: [false, false, true] };
+    let domain = Domain {
+        min: Vec3::zeros(),
+        max: Vec3::new(1.0, 1.0, 0.25),
+        periodic: [false, false, true],
+    };
     assert!(CellList::new(domain, 0.1).is_err());
 }

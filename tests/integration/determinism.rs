@@ -5,11 +5,26 @@ use sphpms::runner::{run, RunOptions};
 use sphpms::scenario;
 
 fn run_on(threads: usize, tag: &str) -> std::path::PathBuf {
-    let sets = vec!["numerics.end_time=0.004".to_string(), "numerics.output_interval=0.001".to_string()];
+    let sets = vec![
+        "numerics.end_time=0.004".to_string(),
+        "numerics.output_interval=0.001".to_string(),
+    ];
     let loaded = scenario::load(&scenario_path("dam-break"), &sets).unwrap();
     let out = temp_dir(tag);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    pool.install(|| run(&loaded, &RunOptions { out: Some(out.clone()), progress: false })).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        run(
+            &loaded,
+            &RunOptions {
+                out: Some(out.clone()),
+                progress: false,
+            },
+        )
+    })
+    .unwrap();
     out
 }
 
@@ -22,7 +37,10 @@ fn one_and_two_threads_write_identical_bytes() {
         let name = entry.unwrap().file_name();
         let n = name.to_string_lossy();
         if n.ends_with(".csv") || n.ends_with(".vtu") || n.ends_with(".pvd") {
-            let (x, y) = (std::fs::read(a.join(&name)).unwrap(), std::fs::read(b.join(&name)).unwrap());
+            let (x, y) = (
+                std::fs::read(a.join(&name)).unwrap(),
+                std::fs::read(b.join(&name)).unwrap(),
+            );
             assert!(x == y, "{n} differs between 1 and 2 threads");
             compared += 1;
         }

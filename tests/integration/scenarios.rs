@@ -5,12 +5,27 @@ use sphpms::runner::{run, RunOptions};
 use sphpms::scenario;
 
 fn short(name: &str, extra: &[&str]) -> sphpms::runner::RunResult {
-    let mut sets: Vec<String> = vec!["numerics.end_time=0.002".into(), "numerics.output_interval=0.001".into()];
+    let mut sets: Vec<String> = vec![
+        "numerics.end_time=0.002".into(),
+        "numerics.output_interval=0.001".into(),
+    ];
     sets.extend(extra.iter().map(|s| s.to_string()));
     let loaded = scenario::load(&scenario_path(name), &sets).unwrap();
     let out = temp_dir(&format!("smoke-{name}"));
-    let r = run(&loaded, &RunOptions { out: Some(out.clone()), progress: false }).unwrap();
-    for f in ["summary.json", "timeseries.csv", "particles.pvd", "particles_00000.vtu"] {
+    let r = run(
+        &loaded,
+        &RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+        },
+    )
+    .unwrap();
+    for f in [
+        "summary.json",
+        "timeseries.csv",
+        "particles.pvd",
+        "particles_00000.vtu",
+    ] {
         assert!(out.join(f).is_file(), "{name}: {f} missing");
     }
     r
@@ -18,7 +33,10 @@ fn short(name: &str, extra: &[&str]) -> sphpms::runner::RunResult {
 
 #[test]
 fn every_canonical_scenario_runs_a_few_steps() {
-    let names: Vec<String> = scenario::list_scenarios().into_iter().map(|(n, _, _)| n).collect();
+    let names: Vec<String> = scenario::list_scenarios()
+        .into_iter()
+        .map(|(n, _, _)| n)
+        .collect();
     assert!(names.len() >= 2, "found {names:?}");
     for name in names {
         let r = short(&name, &[]);

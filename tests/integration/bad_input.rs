@@ -5,7 +5,10 @@ use std::process::Command;
 
 fn run(args: &[&str]) -> (i32, String) {
     let out = Command::new(binary()).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).to_string())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
 }
 
 fn with_file(tag: &str, text: &str) -> String {
@@ -37,37 +40,76 @@ fn malformed_file() {
 
 #[test]
 fn unknown_key() {
-    let f = with_file("unknown", &dam_break_text().replace("cfl = 0.2", "cfl = 0.2\nclf = 0.3"));
+    let f = with_file(
+        "unknown",
+        &dam_break_text().replace("cfl = 0.2", "cfl = 0.2\nclf = 0.3"),
+    );
     expect_error(&["scenario", &f, "--quiet"], &[&f, "clf"]);
 }
 
 #[test]
 fn wrong_type() {
-    let f = with_file("type", &dam_break_text().replace("spacing = 0.005715", "spacing = \"fine\""));
+    let f = with_file(
+        "type",
+        &dam_break_text().replace("spacing = 0.005715", "spacing = \"fine\""),
+    );
     expect_error(&["scenario", &f, "--quiet"], &[&f, "fine"]);
 }
 
 #[test]
 fn non_positive_density_and_spacing() {
     let f = scenario_path("dam-break").display().to_string();
-    expect_error(&["scenario", &f, "--quiet", "--set", "materials.0.density=-1000"], &["materials[0].density", "-1000"]);
-    expect_error(&["scenario", &f, "--quiet", "--set", "numerics.spacing=0"], &["numerics.spacing", "= 0"]);
+    expect_error(
+        &[
+            "scenario",
+            &f,
+            "--quiet",
+            "--set",
+            "materials.0.density=-1000",
+        ],
+        &["materials[0].density", "-1000"],
+    );
+    expect_error(
+        &["scenario", &f, "--quiet", "--set", "numerics.spacing=0"],
+        &["numerics.spacing", "= 0"],
+    );
 }
 
 #[test]
 fn block_outside_the_tank() {
     let f = scenario_path("dam-break").display().to_string();
-    expect_error(&["scenario", &f, "--quiet", "--set", "blocks.0.max=[0.6,0.1143,0.04572]"], &["blocks[0]", "0.6"]);
+    expect_error(
+        &[
+            "scenario",
+            &f,
+            "--quiet",
+            "--set",
+            "blocks.0.max=[0.6,0.1143,0.04572]",
+        ],
+        &["blocks[0]", "0.6"],
+    );
 }
 
 #[test]
 fn unknown_scenario_name() {
-    expect_error(&["scenario", "no-such-case", "--quiet"], &["no-such-case", "unknown scenario", "dam-break"]);
+    expect_error(
+        &["scenario", "no-such-case", "--quiet"],
+        &["no-such-case", "unknown scenario", "dam-break"],
+    );
 }
 
 #[test]
 fn bad_override_syntax() {
-    expect_error(&["scenario", "dam-break", "--quiet", "--set", "numerics.spacing"], &["--set numerics.spacing", "key=value"]);
+    expect_error(
+        &[
+            "scenario",
+            "dam-break",
+            "--quiet",
+            "--set",
+            "numerics.spacing",
+        ],
+        &["--set numerics.spacing", "key=value"],
+    );
 }
 
 #[test]
@@ -75,11 +117,25 @@ fn a_blow_up_stops_at_once_and_keeps_the_outputs() {
     let out = temp_dir("blowup");
     let o = out.display().to_string();
     // A runaway-speed limit below what gravity gives in the first steps: the check must fire.
-    let (code, err) = run(&["scenario", "dam-break", "--quiet", "--out", &o, "--set", "numerics.max_speed=0.01"]);
+    let (code, err) = run(&[
+        "scenario",
+        "dam-break",
+        "--quiet",
+        "--out",
+        &o,
+        "--set",
+        "numerics.max_speed=0.01",
+    ]);
     assert_eq!(code, 3, "{err}");
-    assert!(err.contains("blew up at step") && err.contains("particle") && err.contains("runaway"), "{err}");
+    assert!(
+        err.contains("blew up at step") && err.contains("particle") && err.contains("runaway"),
+        "{err}"
+    );
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     assert!(csv.lines().count() >= 2);
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
-    assert!(summary.contains("\"status\": \"stopped: blew up"), "{summary}");
+    assert!(
+        summary.contains("\"status\": \"stopped: blew up"),
+        "{summary}"
+    );
 }
