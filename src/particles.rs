@@ -38,6 +38,8 @@ pub struct Particles {
     pub pressure: Vec<Real>,
     /// Cauchy stress (Pa, tension positive); empty when the scene has no soil.
     pub stress: Vec<Mat3>,
+    /// Stress rate dσ/dt (Pa/s) at the end of the last step; empty when the scene has no soil.
+    pub dstress: Vec<Mat3>,
 }
 
 impl Particles {
@@ -93,6 +95,7 @@ impl Particles {
         apply(&mut self.mass, order);
         apply(&mut self.pressure, order);
         apply(&mut self.stress, order);
+        apply(&mut self.dstress, order);
     }
 
     /// Slot of each particle id: `slot[id] = k` (for writing in creation order).

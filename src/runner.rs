@@ -50,6 +50,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let mut observers = observe::build(&sc.observers, &scene);
     let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
         .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
+    solver.relaxation_time = sc.numerics.relaxation_time;
     let out = opts.out.as_deref();
     if let Some(dir) = out {
         ensure_writable(dir).map_err(RunError::Io)?;

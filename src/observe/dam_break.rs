@@ -2,14 +2,13 @@
 //! Non-dimensional forms of the reference files: front `Z = x/a` against `T = t sqrt(2g/a)`;
 //! residual height `η = h/(2a)` against `τ = t sqrt(g/a)`; `a` the column's width.
 //!
-//! Front, robustly: the medium particles are binned along x in bins of width Δd, starting at the
-//! back wall; the front is the largest x (plus Δd/2, the particle's own extent) in the run of
-//! bins that each hold at least 2 particles. Particles beyond the first bin with fewer are spray.
+//! Front: `geometry::front` (bins of width Δd from the back wall; spray beyond the first
+//! sparse bin ignored).
 //! Residual height: the highest particle (plus Δd/2) of the first particle layer at the back
 //! wall (`x < x_back + 1.5 Δd`). At t = 0 these give `Z = 1` and `η = 1` exactly.
 
 use super::reference::{pairs, MARTIN_MOYCE_FRONT, MARTIN_MOYCE_RESIDUAL};
-use super::{interpolate, Observer};
+use super::{geometry, interpolate, Observer};
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
 use crate::math::Real;
@@ -49,31 +48,11 @@ impl DamBreak {
 
     fn front_and_residual(&self, s: &Solver) -> (Real, Real) {
         let p = &s.scene.particles;
-        let mut bins: Vec<(u32, Real)> = Vec::new();
-        let mut residual: Real = 0.0;
-        let floor = self.floor;
-        for i in 0..p.len() {
-            if p.kind[i] != Kind::Medium || p.material[i] != self.material {
-                continue;
-            }
-            let x = p.pos[i].x - self.back;
-            if x < 1.5 * self.dx {
-                residual = residual.max(p.pos[i].y - floor + 0.5 * self.dx);
-            }
-            let b = (x / self.dx).floor().max(0.0) as usize;
-            if b >= bins.len() {
-                bins.resize(b + 1, (0, 0.0));
-            }
-            bins[b].0 += 1;
-            bins[b].1 = bins[b].1.max(x);
-        }
-        let mut front = 0.0;
-        for &(count, xmax) in &bins {
-            if count < 2 {
-                break;
-            }
-            front = xmax + 0.5 * self.dx;
-        }
+        let front = geometry::front(p, self.material, self.back, self.dx);
+        let residual = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == self.material && p.pos[i].x - self.back < 1.5 * self.dx)
+            .map(|i| p.pos[i].y - self.floor + 0.5 * self.dx)
+            .fold(0.0, Real::max);
         (front, residual)
     }
 }

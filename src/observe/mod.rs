@@ -1,8 +1,11 @@
 //! Observers: the measurements a scenario names. Each records columns of `timeseries.csv` at
 //! every output step and, at the end, turns them into metrics and figures.
 pub mod dam_break;
+pub mod geometry;
 pub mod hydrostatic;
 pub mod reference;
+pub mod soil_collapse;
+pub mod soil_column;
 
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
@@ -38,6 +41,12 @@ pub fn build(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>>
                         scene.block(block).expect("validated"),
                     ))
                 }
+                schema::Observer::SoilCollapse { block, reference } => Box::new(soil_collapse::SoilCollapse::new(
+                    scene,
+                    scene.block(block).expect("validated"),
+                    reference == "bui2008",
+                )),
+                schema::Observer::SoilColumn { block } => Box::new(soil_column::SoilColumn::new(scene, scene.block(block).expect("validated"))),
                 schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(
                     scene,
                     scene.block(block).expect("validated"),

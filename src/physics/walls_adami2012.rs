@@ -4,7 +4,7 @@
 //! `p_w = (Σ_f p_f W_wf + (g - a_w)·Σ_f ρ_f (x_w - x_f) W_wf) / Σ_f W_wf`,
 //! `ṽ_w = Σ_f v_f W_wf / Σ_f W_wf`, and the ghost velocity `2 v_w - ṽ_w` in the viscous term.
 
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 
 /// Running sums over the medium neighbours of one wall particle.
 #[derive(Clone, Copy, Debug, Default)]
@@ -13,6 +13,8 @@ pub struct WallSums {
     pub p_w: Real,
     pub rho_x_w: Vec3,
     pub v_w: Vec3,
+    /// `Σ_f σ_f W_wf` (soil scenes only).
+    pub stress_w: Mat3,
 }
 
 impl WallSums {
@@ -24,6 +26,27 @@ impl WallSums {
         self.p_w += p * w;
         self.rho_x_w += x_wf * (rho * w);
         self.v_w += v * w;
+    }
+
+    /// Adds the stress of soil neighbour `f` (call after `add`).
+    #[inline]
+    pub fn add_stress(&mut self, w: Real, sigma: &Mat3) {
+        self.stress_w += sigma * w;
+    }
+
+    /// Extrapolated wall stress for soil, the tensor counterpart of the pressure:
+    /// `σ_w = (Σ_f σ_f W_wf - I g·Σ_f ρ_f (x_w - x_f) W_wf) / Σ_f W_wf`; a wall never pulls, so
+    /// a tensile mean stress gives zero.
+    pub fn stress(&self, gravity: &Vec3) -> Mat3 {
+        if self.w <= 0.0 {
+            return Mat3::zeros();
+        }
+        let s = (self.stress_w - Mat3::identity() * gravity.dot(&self.rho_x_w)) / self.w;
+        if s.trace() > 0.0 {
+            Mat3::zeros()
+        } else {
+            s
+        }
     }
 
     /// Extrapolated wall pressure for a fixed wall (`a_w = 0`), clamped at zero so that the

@@ -7,6 +7,8 @@ use crate::math::{Real, Vec3};
 use crate::neighbors::Domain;
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Tait;
+use crate::physics::soil::drucker_prager_bui2008::DruckerPrager;
+use crate::math::Mat3;
 
 /// Water as the solver needs it.
 #[derive(Clone, Copy, Debug)]
@@ -16,6 +18,23 @@ pub struct WaterModel {
     pub beta: Real,
     pub diffusion: schema::Diffusion,
     pub delta: Real,
+}
+
+/// Soil as the solver needs it.
+#[derive(Clone, Copy, Debug)]
+pub struct SoilModel {
+    pub rho0: Real,
+    pub dp: DruckerPrager,
+    /// Friction angle φ (rad), for K0.
+    pub phi: Real,
+    pub alpha: Real,
+    pub beta: Real,
+    /// Artificial stress coefficient ε (0: off).
+    pub art_epsilon: Real,
+    /// Exponent n of `f_ij^n`, `W(0)/W(Δd)` (2.55 at h = 1.2 Δd).
+    pub art_exponent: Real,
+    /// P-wave speed (m/s).
+    pub wave_speed: Real,
 }
 
 /// A block as built (for observers that measure against its initial geometry).
@@ -38,6 +57,7 @@ pub struct Scene {
     pub kernel: CubicSpline,
     pub gravity: Vec3,
     pub water: Option<WaterModel>,
+    pub soil: Option<SoilModel>,
     pub slip: Slip,
     /// Material names by index; walls are the last entry, "wall".
     pub material_names: Vec<String>,
@@ -62,7 +82,6 @@ impl Scene {
             periodic: s.domain.periodic,
         };
         let gravity = v3(&s.gravity);
-        #[allow(clippy::unnecessary_find_map)] // more models join `Material` with the soil
         let water = s.materials.iter().find_map(|m| match m {
             schema::Material::Water(w) => Some(WaterModel {
                 eos: Tait {
@@ -75,6 +94,24 @@ impl Scene {
                 diffusion: w.diffusion,
                 delta: w.diffusion_delta,
             }),
+            _ => None,
+        });
+        let kernel = CubicSpline::new(h);
+        let soil = s.materials.iter().find_map(|m| match m {
+            schema::Material::Soil(m) => {
+                let dp = DruckerPrager::new(m.young_modulus, m.poisson_ratio, m.friction_angle, m.dilatancy_angle, m.cohesion, m.dp_fit);
+                Some(SoilModel {
+                    rho0: m.density,
+                    dp,
+                    phi: m.friction_angle.to_radians(),
+                    alpha: m.viscosity_alpha,
+                    beta: m.viscosity_beta,
+                    art_epsilon: m.artificial_stress.unwrap_or(if m.cohesion > 0.0 { 0.5 } else { 0.0 }),
+                    art_exponent: kernel.w(0.0) / kernel.w(dx),
+                    wave_speed: dp.wave_speed(m.density),
+                })
+            }
+            _ => None,
         });
         let mut material_names: Vec<String> =
             s.materials.iter().map(|m| m.name().to_string()).collect();
@@ -95,30 +132,37 @@ impl Scene {
                     for i in 0..n[0] {
                         let x =
                             lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
-                        let (rho, pressure) = match (&water, b.hydrostatic) {
-                            (Some(w), true) => {
+                        let (rho, pressure, stress) = match (&water, &soil) {
+                            (Some(w), _) if b.hydrostatic => {
                                 let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
-                                (w.eos.density(ph), ph)
+                                (w.eos.density(ph), ph, None)
                             }
-                            (Some(w), false) => (w.eos.rho0, 0.0),
-                            (None, _) => return Err("a block needs a water material".into()),
+                            (Some(w), _) => (w.eos.rho0, 0.0, None),
+                            (None, Some(sm)) => {
+                                let mut sigma = Mat3::zeros();
+                                if b.geostatic {
+                                    let syy = -sm.rho0 * gravity.norm() * (top - x.y);
+                                    let k0 = 1.0 - sm.phi.sin();
+                                    sigma = Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
+                                }
+                                (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
+                            }
+                            (None, None) => return Err("a block needs a water or soil material".into()),
                         };
-                        p.push(
-                            Kind::Medium,
-                            mat,
-                            u32::MAX,
-                            x,
-                            rho,
-                            rho * dx * dx * dx,
-                            pressure,
-                        );
+                        p.push(Kind::Medium, mat, u32::MAX, x, rho, rho * dx * dx * dx, pressure);
+                        if let Some(sigma) = stress {
+                            p.stress.push(sigma);
+                        }
                     }
                 }
             }
         }
-        let wall_rho = water.map(|w| w.eos.rho0).unwrap_or(1000.0);
+        let wall_rho = water.map(|w| w.eos.rho0).or(soil.map(|s| s.rho0)).unwrap_or(1000.0);
         for t in &s.walls {
             add_tank(&mut p, t, &domain, dx, wall_material, wall_rho);
+        }
+        if soil.is_some() {
+            p.stress.resize(p.len(), Mat3::zeros());
         }
         if p.is_empty() {
             return Err("the scene has no particles".into());
@@ -143,9 +187,10 @@ impl Scene {
             particles: p,
             domain,
             dx,
-            kernel: CubicSpline::new(h),
+            kernel,
             gravity,
             water,
+            soil,
             slip,
             material_names,
             blocks,

@@ -51,6 +51,10 @@ pub struct Numerics {
     /// Time between ParaView snapshots (s); 0 writes only the first and last.
     #[serde(default)]
     pub snapshot_interval: f64,
+    /// Dynamic relaxation (s): velocities are damped until this time to remove the start-up
+    /// transient of a case at rest; measure only after it. 0 (default): off.
+    #[serde(default)]
+    pub relaxation_time: f64,
     /// A particle faster than this stops the run as blown up (m/s); default: the sound speed.
     #[serde(default)]
     pub max_speed: Option<f64>,
@@ -81,14 +85,53 @@ pub struct DomainSpec {
 #[serde(tag = "model", rename_all = "kebab-case")]
 pub enum Material {
     Water(Water),
+    Soil(Soil),
 }
 
 impl Material {
     pub fn name(&self) -> &str {
         match self {
             Material::Water(w) => &w.name,
+            Material::Soil(s) => &s.name,
         }
     }
+}
+
+/// Elastic-perfectly-plastic Drucker-Prager soil (Bui et al. 2008).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Soil {
+    pub name: String,
+    /// Density ρ0 (kg/m³).
+    pub density: f64,
+    /// Young's modulus E (Pa).
+    pub young_modulus: f64,
+    /// Poisson's ratio ν (-), in [0, 0.5).
+    pub poisson_ratio: f64,
+    /// Friction angle φ (degrees).
+    pub friction_angle: f64,
+    /// Cohesion C (Pa).
+    #[serde(default)]
+    pub cohesion: f64,
+    /// Dilatancy angle ψ (degrees).
+    #[serde(default)]
+    pub dilatancy_angle: f64,
+    /// Drucker-Prager fit to Mohr-Coulomb: plane-strain (Bui 2008) or compression-cone.
+    #[serde(default)]
+    pub dp_fit: crate::physics::soil::drucker_prager_bui2008::DpFit,
+    /// Monaghan artificial viscosity α (-).
+    #[serde(default = "default_soil_alpha")]
+    pub viscosity_alpha: f64,
+    /// Monaghan artificial viscosity β (-).
+    #[serde(default)]
+    pub viscosity_beta: f64,
+    /// Artificial stress coefficient ε (-); default 0.5 for cohesive soil, 0 (off) otherwise.
+    #[serde(default)]
+    pub artificial_stress: Option<f64>,
+}
+
+fn default_soil_alpha() -> f64 {
+    0.1
 }
 
 /// Weakly compressible water: Tait equation of state, Monaghan viscosity, density diffusion.
@@ -150,6 +193,9 @@ pub struct Block {
     /// Start from the hydrostatic density of a column whose free surface is `max.y`.
     #[serde(default)]
     pub hydrostatic: bool,
+    /// Start a soil block from the geostatic stress `σ_yy = -ρ g (max.y - y)`, `σ_xx = σ_zz = K0 σ_yy`, `K0 = 1 - sin φ`.
+    #[serde(default)]
+    pub geostatic: bool,
 }
 
 /// A tank of fixed wall particles around an inner box, open on the faces listed.
@@ -169,6 +215,10 @@ pub struct Tank {
     /// free-slip or no-slip.
     #[serde(default)]
     pub slip: Slip,
+}
+
+fn default_collapse_reference() -> String {
+    "none".into()
 }
 
 fn default_layers() -> usize {
@@ -191,6 +241,19 @@ pub enum Observer {
     HydrostaticPressure {
         /// The block whose top is the free surface H.
         block: String,
+    },
+    /// Soil column at rest: stresses against the geostatic state, settlement.
+    SoilColumn {
+        /// The soil block; its top is the free surface.
+        block: String,
+    },
+    /// Collapse of a soil column against its back wall: front over time, final run-out and surface.
+    SoilCollapse {
+        /// The collapsing block (its min.x is the back wall, max.x the released face).
+        block: String,
+        /// "bui2008" compares with the aluminium-bar experiment; "none" only measures.
+        #[serde(default = "default_collapse_reference")]
+        reference: String,
     },
     /// Dam-break surge front and residual height against Martin & Moyce (1952).
     DamBreak {

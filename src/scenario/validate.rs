@@ -63,6 +63,7 @@ impl Scenario {
         positive("numerics.end_time", n.end_time)?;
         positive("numerics.output_interval", n.output_interval)?;
         non_negative("numerics.snapshot_interval", n.snapshot_interval)?;
+        non_negative("numerics.relaxation_time", n.relaxation_time)?;
         if let Some(v) = n.max_speed {
             positive("numerics.max_speed", v)?;
         }
@@ -87,11 +88,22 @@ impl Scenario {
         self.validate_geometry()?;
         for (k, o) in self.observers.iter().enumerate() {
             let block = match o {
-                Observer::HydrostaticPressure { block } | Observer::DamBreak { block } => block,
+                Observer::HydrostaticPressure { block } | Observer::DamBreak { block } | Observer::SoilColumn { block } => block,
+                Observer::SoilCollapse { block, reference } => {
+                    if reference != "bui2008" && reference != "none" {
+                        return Err(format!("key `observers[{k}].reference` = \"{reference}\": must be \"bui2008\" or \"none\""));
+                    }
+                    block
+                }
             };
-            if !self.blocks.iter().any(|b| &b.name == block) {
+            let Some(b) = self.blocks.iter().find(|b| &b.name == block) else {
+                return Err(format!("key `observers[{k}].block` = \"{block}\": no block of that name"));
+            };
+            let is_soil = self.materials.iter().any(|m| m.name() == b.material && matches!(m, Material::Soil(_)));
+            if is_soil != matches!(o, Observer::SoilColumn { .. } | Observer::SoilCollapse { .. }) {
                 return Err(format!(
-                    "key `observers[{k}].block` = \"{block}\": no block of that name"
+                    "key `observers[{k}].block` = \"{block}\": this observer needs a {} block",
+                    if is_soil { "water" } else { "soil" }
                 ));
             }
         }
@@ -119,21 +131,39 @@ impl Scenario {
                         w.viscosity_alpha,
                     )?;
                     non_negative(&format!("materials[{k}].viscosity_beta"), w.viscosity_beta)?;
-                    non_negative(
-                        &format!("materials[{k}].diffusion_delta"),
-                        w.diffusion_delta,
-                    )?;
+                    non_negative(&format!("materials[{k}].diffusion_delta"), w.diffusion_delta)?;
+                }
+                Material::Soil(s) => {
+                    positive(&format!("materials[{k}].density"), s.density)?;
+                    positive(&format!("materials[{k}].young_modulus"), s.young_modulus)?;
+                    if !(s.poisson_ratio >= 0.0 && s.poisson_ratio < 0.5) {
+                        return Err(format!("key `materials[{k}].poisson_ratio` = {}: must be in [0, 0.5)", s.poisson_ratio));
+                    }
+                    if !(s.friction_angle >= 0.0 && s.friction_angle < 90.0) {
+                        return Err(format!("key `materials[{k}].friction_angle` = {}: must be in [0, 90) degrees", s.friction_angle));
+                    }
+                    if !(s.dilatancy_angle >= 0.0 && s.dilatancy_angle <= s.friction_angle) {
+                        return Err(format!(
+                            "key `materials[{k}].dilatancy_angle` = {}: must be in [0, friction_angle] degrees",
+                            s.dilatancy_angle
+                        ));
+                    }
+                    non_negative(&format!("materials[{k}].cohesion"), s.cohesion)?;
+                    non_negative(&format!("materials[{k}].viscosity_alpha"), s.viscosity_alpha)?;
+                    non_negative(&format!("materials[{k}].viscosity_beta"), s.viscosity_beta)?;
+                    if let Some(e) = s.artificial_stress {
+                        non_negative(&format!("materials[{k}].artificial_stress"), e)?;
+                    }
+                    if s.friction_angle == 0.0 && s.cohesion == 0.0 {
+                        return Err(format!("key `materials[{k}].cohesion` = 0: with friction_angle 0 the soil has no strength"));
+                    }
                 }
             }
         }
-        if self
-            .materials
-            .iter()
-            .filter(|m| matches!(m, Material::Water(_)))
-            .count()
-            > 1
-        {
-            return Err("key `materials`: only one water material per scene is supported".into());
+        let waters = self.materials.iter().filter(|m| matches!(m, Material::Water(_))).count();
+        let soils = self.materials.iter().filter(|m| matches!(m, Material::Soil(_))).count();
+        if waters + soils > 1 {
+            return Err("key `materials`: one medium material (water or soil) per scene is supported".into());
         }
         Ok(())
     }

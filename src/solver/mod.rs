@@ -1,39 +1,50 @@
-//! The time loop's engine. One step of a water scene runs these stages, in order (a
-//! position-Verlet scheme with the density on the half step, as in SPHinXsys' dual-criteria
-//! integration; the density must see the *new* velocity, or the density-velocity acoustic
-//! oscillation is integrated by forward Euler and grows without bound):
-//! 1. time step from the CFL condition (velocities, densities, last step's accelerations);
-//! 2. half drift: `ρ += Dρ/Dt dt/2; p = EOS(ρ); x += v dt/2`;
+//! The time loop's engine. One step runs these stages, in order (a position-Verlet scheme with
+//! density and stress on the half step, as in SPHinXsys' dual-criteria integration; the
+//! continuity pass must see the *new* velocity, or the density-velocity acoustic oscillation is
+//! integrated by forward Euler and grows without bound):
+//! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
+//! 2. half update: `ρ += Dρ/Dt dt/2` (and for soil `σ += dσ/dt dt/2`, returned to the yield
+//!    surface); pressure; `x += v dt/2`;
 //! 3. sort particles by cell (counting sort) and rebuild the cell list;
-//! 4. walls (only if the scene has walls): Adami et al. (2012) pressure, density and ghost
-//!    velocity of every wall particle, gathered from the medium;
-//! 5. force pass: momentum and viscosity of every medium particle; kick `v += a dt`, then the
-//!    second half drift `x += v dt/2`;
-//! 6. continuity pass with the new velocities: `Dρ/Dt`, and `ρ += Dρ/Dt dt/2; p = EOS(ρ)`;
+//! 4. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
+//!    (soil) and ghost velocity of every wall particle, gathered from the medium;
+//! 5. force pass: momentum of every medium particle; kick `v += a dt`, then `x += v dt/2`;
+//! 6. continuity pass with the new velocities: `Dρ/Dt` (and for soil the velocity gradient and
+//!    the Drucker-Prager stress rate), then the second half update of stage 2;
 //! 7. blow-up checks (NaN, runaway speed, a particle out of the domain).
 //!
-//! Stages gather from neighbours and write only their own particle, so the result is
-//! bit-for-bit the same on any number of threads. Only this module and `parallel` use threads.
+//! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
+//! from neighbours and write only their own particle, so the result is bit-for-bit the same on
+//! any number of threads. Only this module and `parallel` use threads.
 
 pub mod parallel;
 pub mod timestep;
 
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterView};
+use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
+use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
 use crate::physics::walls_adami2012::WallSums;
-use crate::scenario::build::WaterModel;
+use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::schema::Slip;
 use crate::scenario::Scene;
-use parallel::{par_map, par_max, par_update};
+use parallel::{par_map, par_max, par_zip3};
 pub use timestep::BlowUp;
+
+/// The medium of a scene, and so the physics of its passes.
+#[derive(Clone, Copy, Debug)]
+pub enum Medium {
+    Water(WaterModel),
+    Soil(SoilModel),
+}
 
 /// A scene in motion.
 pub struct Solver {
     pub scene: Scene,
+    pub medium: Medium,
     cells: CellList,
-    water: WaterModel,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -46,12 +57,17 @@ pub struct Solver {
     pub max_speed: Real,
     /// The last time step (s).
     pub last_dt: Real,
+    /// Dynamic relaxation: until this time (s) velocities are damped, `v ← v exp(-20 dt / T)`,
+    /// to remove a start-up transient before anything is measured. 0: off.
+    pub relaxation_time: Real,
     /// Largest medium acceleration of the last force pass (m/s²).
     amax: Real,
-    acc: Vec<Vec3>,
-    pairs: Vec<u32>,
+    /// Accelerations of the last force pass (m/s²), in the current particle order.
+    pub acc: Vec<Vec3>,
+    force: Vec<(Vec3, u32)>,
     visc_vel: Vec<Vec3>,
     sound: Vec<Real>,
+    art: Vec<Mat3>,
     wall_sums: Vec<WallSums>,
     has_walls: bool,
 }
@@ -59,35 +75,48 @@ pub struct Solver {
 impl Solver {
     pub fn new(scene: Scene, cfl: Real, max_speed: Option<Real>) -> Result<Self, String> {
         let cells = CellList::new(scene.domain.clone(), scene.kernel.support())?;
-        let water = scene.water.ok_or("the scene needs a water material")?;
+        let medium = match (scene.water, scene.soil) {
+            (Some(w), None) => Medium::Water(w),
+            (None, Some(s)) => Medium::Soil(s),
+            _ => return Err("the scene needs exactly one medium material (water or soil)".into()),
+        };
         let n = scene.particles.len();
         let has_walls = scene.particles.kind.contains(&Kind::Wall);
         if let Some(k) = (0..n).find(|&k| !scene.domain.contains(&scene.particles.pos[k])) {
-            return Err(format!(
-                "particle {} at {:?} starts outside the domain",
-                k,
-                scene.particles.pos[k].as_slice()
-            ));
+            return Err(format!("particle {} at {:?} starts outside the domain", k, scene.particles.pos[k].as_slice()));
         }
+        let signal = match medium {
+            Medium::Water(w) => w.eos.c0,
+            Medium::Soil(s) => s.wave_speed,
+        };
         let mut s = Self {
             cells,
-            water,
+            medium,
             time: 0.0,
             steps: 0,
             interactions: 0,
             cfl,
-            max_speed: max_speed.unwrap_or(water.eos.c0),
+            max_speed: max_speed.unwrap_or(signal),
             last_dt: 0.0,
+            relaxation_time: 0.0,
             amax: scene.gravity.norm(),
             acc: vec![Vec3::zeros(); n],
-            pairs: vec![0; n],
+            force: vec![(Vec3::zeros(), 0); n],
             visc_vel: vec![Vec3::zeros(); n],
             sound: vec![0.0; n],
+            art: Vec::new(),
             wall_sums: vec![WallSums::default(); n],
             has_walls,
             scene,
         };
+        if matches!(medium, Medium::Soil(_)) {
+            s.scene.particles.dstress = vec![Mat3::zeros(); n];
+            let rho = &s.scene.particles.rho;
+            par_map(&mut s.sound, |_| signal);
+            let _ = rho;
+        }
         s.sort();
+        s.walls();
         s.continuity();
         Ok(s)
     }
@@ -102,11 +131,11 @@ impl Solver {
         self.scene.particles.reorder(&order);
     }
 
-    fn view(&self) -> WaterView<'_> {
+    fn water_view(&self, w: WaterModel) -> WaterView<'_> {
         let p = &self.scene.particles;
         WaterView {
             kernel: self.scene.kernel,
-            water: self.water,
+            water: w,
             gravity: self.scene.gravity,
             no_slip: self.scene.slip == Slip::NoSlip,
             kind: &p.kind,
@@ -120,150 +149,215 @@ impl Solver {
         }
     }
 
-    /// Stage 4: wall pressure, density and ghost velocity from the medium.
+    fn soil_view(&self, s: SoilModel) -> SoilView<'_> {
+        let p = &self.scene.particles;
+        SoilView {
+            kernel: self.scene.kernel,
+            soil: s,
+            gravity: self.scene.gravity,
+            no_slip: self.scene.slip == Slip::NoSlip,
+            w_dx: self.scene.kernel.w(self.scene.dx),
+            kind: &p.kind,
+            pos: &p.pos,
+            vel: &p.vel,
+            visc_vel: &self.visc_vel,
+            rho: &p.rho,
+            mass: &p.mass,
+            stress: &p.stress,
+            art: &self.art,
+        }
+    }
+
+    /// Stage 4: wall pressure (or stress), density and ghost velocity from the medium.
     fn walls(&mut self) {
         let p = &mut self.scene.particles;
         self.visc_vel.clone_from(&p.vel);
         if !self.has_walls {
             return;
         }
-        let (kernel, cells, gravity, eos) = (
-            self.scene.kernel,
-            &self.cells,
-            self.scene.gravity,
-            self.water.eos,
-        );
-        let (kind, pos, vel, rho, pr) = (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure);
+        let (kernel, cells, gravity) = (self.scene.kernel, &self.cells, self.scene.gravity);
+        let soil = matches!(self.medium, Medium::Soil(_));
+        let (kind, pos, vel, rho, pr, stress) = (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         par_map(&mut self.wall_sums, |i| {
             let mut s = WallSums::default();
             if kind[i] == Kind::Wall {
                 cells.for_each_neighbor(i, pos, |j, xij, r| {
                     if kind[j] == Kind::Medium {
-                        s.add(kernel.w(r), pr[j], rho[j], &xij, &vel[j]);
+                        let w = kernel.w(r);
+                        s.add(w, pr[j], rho[j], &xij, &vel[j]);
+                        if soil {
+                            s.add_stress(w, &stress[j]);
+                        }
                     }
                 });
             }
             s
         });
         for (i, s) in self.wall_sums.iter().enumerate() {
-            if p.kind[i] == Kind::Wall {
-                p.pressure[i] = s.pressure(&gravity);
-                p.rho[i] = eos.density(p.pressure[i]);
-                self.visc_vel[i] = s.no_slip_velocity();
+            if p.kind[i] != Kind::Wall {
+                continue;
+            }
+            self.visc_vel[i] = s.no_slip_velocity();
+            match self.medium {
+                Medium::Water(w) => {
+                    p.pressure[i] = s.pressure(&gravity);
+                    p.rho[i] = w.eos.density(p.pressure[i]);
+                }
+                Medium::Soil(_) => {
+                    p.stress[i] = s.stress(&gravity);
+                    p.pressure[i] = -p.stress[i].trace() / 3.0;
+                }
             }
         }
     }
 
-    /// Stage 6's pass: `Dρ/Dt` of every medium particle with the current velocities.
+    /// Stage 6's pass: `Dρ/Dt` (and for soil `dσ/dt`) of every medium particle.
     fn continuity(&mut self) {
         let mut drho = std::mem::take(&mut self.scene.particles.drho);
-        {
-            let (view, cells) = (self.view(), &self.cells);
-            par_map(&mut drho, |i| {
-                if view.kind[i] == Kind::Medium {
-                    water_continuity(&view, cells, i)
-                } else {
-                    0.0
+        match self.medium {
+            Medium::Water(w) => {
+                let (view, cells) = (self.water_view(w), &self.cells);
+                par_map(&mut drho, |i| if view.kind[i] == Kind::Medium { water_continuity(&view, cells, i) } else { 0.0 });
+            }
+            Medium::Soil(s) => {
+                let mut dstress = std::mem::take(&mut self.scene.particles.dstress);
+                {
+                    let (view, cells) = (self.soil_view(s), &self.cells);
+                    let mut both = vec![(0.0, Mat3::zeros()); drho.len()];
+                    par_map(&mut both, |i| {
+                        if view.kind[i] == Kind::Medium {
+                            let (d, l) = soil_continuity(&view, cells, i);
+                            (d, s.dp.stress_rate(&view.stress[i], &l))
+                        } else {
+                            (0.0, Mat3::zeros())
+                        }
+                    });
+                    for (k, (d, ds)) in both.into_iter().enumerate() {
+                        drho[k] = d;
+                        dstress[k] = ds;
+                    }
                 }
-            });
+                self.scene.particles.dstress = dstress;
+            }
         }
         self.scene.particles.drho = drho;
     }
 
+    /// Stages 2 and 6's density (and stress) half update.
+    fn half_update(&mut self, half: Real) {
+        let p = &mut self.scene.particles;
+        let (kind, drho) = (&p.kind, &p.drho);
+        match self.medium {
+            Medium::Water(w) => {
+                let mut unused: Vec<()> = vec![(); 0];
+                let _ = &mut unused;
+                p.rho.iter_mut().zip(p.pressure.iter_mut()).enumerate().for_each(|(i, (rho, pr))| {
+                    if kind[i] == Kind::Medium {
+                        *rho += drho[i] * half;
+                        *pr = w.eos.pressure(*rho);
+                    }
+                });
+            }
+            Medium::Soil(s) => {
+                let dstress = &p.dstress;
+                par_zip3(&mut p.rho, &mut p.pressure, &mut p.stress, |i, rho, pr, sigma| {
+                    if kind[i] == Kind::Medium {
+                        *rho += drho[i] * half;
+                        *sigma = s.dp.return_map(&(*sigma + dstress[i] * half));
+                        *pr = -sigma.trace() / 3.0;
+                    }
+                });
+            }
+        }
+    }
+
+    /// Drift `x += v dt` (with `dt` given) of every medium particle, wrapped into the domain.
+    fn drift(&mut self, dt: Real) {
+        let p = &mut self.scene.particles;
+        let (kind, domain) = (&p.kind, &self.scene.domain);
+        let mut dummy = vec![0u8; 0];
+        let _ = &mut dummy;
+        p.pos.iter_mut().zip(p.vel.iter()).enumerate().for_each(|(i, (x, v))| {
+            if kind[i] == Kind::Medium {
+                *x += *v * dt;
+                domain.wrap(x);
+            }
+        });
+    }
+
     /// Advances one step of at most `dt_max` seconds; returns the step taken.
     pub fn step(&mut self, dt_max: Real) -> Result<Real, BlowUp> {
-        let eos = self.water.eos;
         let h = self.scene.kernel.h;
-        let p = &mut self.scene.particles;
         // Stage 1.
-        let dt =
-            timestep::cfl_dt(&eos, h, self.cfl, &p.kind, &p.vel, &p.rho, self.amax).min(dt_max);
+        let dt = {
+            let p = &self.scene.particles;
+            let (kind, vel, rho) = (&p.kind, &p.vel, &p.rho);
+            let signal = match self.medium {
+                Medium::Water(w) => par_max(kind.len(), |i| if kind[i] == Kind::Medium { w.eos.sound_speed(rho[i]) + vel[i].norm() } else { 0.0 }),
+                Medium::Soil(s) => s.wave_speed + par_max(kind.len(), |i| if kind[i] == Kind::Medium { vel[i].norm() } else { 0.0 }),
+            };
+            timestep::cfl_dt(h, self.cfl, signal, self.amax).min(dt_max)
+        };
         let half = 0.5 * dt;
         // Stage 2.
-        let domain = self.scene.domain.clone();
-        let drho = &p.drho;
-        par_update(
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.rho,
-            &mut p.pressure,
-            &p.kind,
-            |i, x, v, rho, pr| {
-                *rho += drho[i] * half;
-                *pr = eos.pressure(*rho);
-                *x += *v * half;
-                domain.wrap(x);
-            },
-        );
+        self.half_update(half);
+        self.drift(half);
         // Stages 3 and 4.
         self.sort();
         self.walls();
         // Stage 5.
+        self.force_pass();
         {
-            let rho = &self.scene.particles.rho;
-            par_map(&mut self.sound, |i| eos.sound_speed(rho[i]));
-        }
-        let mut acc = std::mem::take(&mut self.acc);
-        let mut pairs = std::mem::take(&mut self.pairs);
-        {
-            let (view, cells) = (self.view(), &self.cells);
-            let mut both: Vec<(Vec3, u32)> = Vec::new();
-            both.resize(view.kind.len(), (Vec3::zeros(), 0));
-            par_map(&mut both, |i| {
-                if view.kind[i] == Kind::Medium {
-                    water_acceleration(&view, cells, i)
-                } else {
-                    (Vec3::zeros(), 0)
+            let p = &mut self.scene.particles;
+            let (kind, acc) = (&p.kind, &self.acc);
+            let damping = if self.time < self.relaxation_time { (-20.0 * dt / self.relaxation_time).exp() } else { 1.0 };
+            p.vel.iter_mut().enumerate().for_each(|(i, v)| {
+                if kind[i] == Kind::Medium {
+                    *v = (*v + acc[i] * dt) * damping;
                 }
             });
-            for (k, (a, n)) in both.into_iter().enumerate() {
-                acc[k] = a;
-                pairs[k] = n;
-            }
         }
-        self.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
-        self.amax = par_max(acc.len(), |i| acc[i].norm());
-        let p = &mut self.scene.particles;
-        par_update(
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.rho,
-            &mut p.pressure,
-            &p.kind,
-            |i, x, v, _, _| {
-                *v += acc[i] * dt;
-                *x += *v * half;
-                domain.wrap(x);
-            },
-        );
-        self.acc = acc;
-        self.pairs = pairs;
+        self.drift(half);
         // Stage 6.
         self.continuity();
-        let p = &mut self.scene.particles;
-        let drho = &p.drho;
-        par_update(
-            &mut p.pos,
-            &mut p.vel,
-            &mut p.rho,
-            &mut p.pressure,
-            &p.kind,
-            |i, _, _, rho, pr| {
-                *rho += drho[i] * half;
-                *pr = eos.pressure(*rho);
-            },
-        );
+        self.half_update(half);
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
         // Stage 7.
-        timestep::check(
-            &self.scene.particles,
-            &domain,
-            self.max_speed,
-            self.steps,
-            self.time,
-        )?;
-        Ok(dt)
+        timestep::check(&self.scene.particles, &self.scene.domain, self.max_speed, self.steps, self.time)
+            .map(|_| dt)
+    }
+
+    /// Stage 5's pass: accelerations of every medium particle.
+    fn force_pass(&mut self) {
+        let mut force = std::mem::take(&mut self.force);
+        match self.medium {
+            Medium::Water(w) => {
+                let rho = &self.scene.particles.rho;
+                par_map(&mut self.sound, |i| w.eos.sound_speed(rho[i]));
+                let (view, cells) = (self.water_view(w), &self.cells);
+                par_map(&mut force, |i| if view.kind[i] == Kind::Medium { water_acceleration(&view, cells, i) } else { (Vec3::zeros(), 0) });
+            }
+            Medium::Soil(s) => {
+                if s.art_epsilon > 0.0 {
+                    let p = &self.scene.particles;
+                    self.art.resize(p.len(), Mat3::zeros());
+                    let (stress, rho, kind) = (&p.stress, &p.rho, &p.kind);
+                    par_map(&mut self.art, |i| if kind[i] == Kind::Medium { artificial_stress(&stress[i], rho[i], s.art_epsilon) } else { Mat3::zeros() });
+                }
+                let (view, cells) = (self.soil_view(s), &self.cells);
+                par_map(&mut force, |i| if view.kind[i] == Kind::Medium { soil_acceleration(&view, cells, i) } else { (Vec3::zeros(), 0) });
+            }
+        }
+        let mut pairs = 0u64;
+        for (k, &(a, n)) in force.iter().enumerate() {
+            self.acc[k] = a;
+            pairs += n as u64;
+        }
+        self.interactions += pairs;
+        let acc = &self.acc;
+        self.amax = par_max(acc.len(), |i| acc[i].norm());
+        self.force = force;
     }
 }

@@ -1,30 +1,13 @@
 //! Time-step control and blow-up detection.
 
-use super::parallel::par_max;
-use crate::math::{Real, Vec3};
+use crate::math::Real;
 use crate::neighbors::Domain;
 use crate::particles::{Kind, Particles};
-use crate::physics::eos::Tait;
 
 /// CFL condition (Monaghan 1992; Morris et al. 1997):
-/// `dt = CFL · min( h / (c + |v|)_max , sqrt(h / |a|_max) )` over the medium particles.
-/// `amax` is the largest acceleration of the previous step (m/s²).
-pub fn cfl_dt(
-    eos: &Tait,
-    h: Real,
-    cfl: Real,
-    kind: &[Kind],
-    vel: &[Vec3],
-    rho: &[Real],
-    amax: Real,
-) -> Real {
-    let signal = par_max(kind.len(), |i| {
-        if kind[i] == Kind::Medium {
-            eos.sound_speed(rho[i]) + vel[i].norm()
-        } else {
-            0.0
-        }
-    });
+/// `dt = CFL · min( h / (c + |v|)_max , sqrt(h / |a|_max) )`; `signal` is `(c + |v|)_max` over the
+/// medium (m/s) and `amax` the largest acceleration of the previous step (m/s²).
+pub fn cfl_dt(h: Real, cfl: Real, signal: Real, amax: Real) -> Real {
     let mut dt = h / signal.max(1e-12);
     if amax > 0.0 {
         dt = dt.min((h / amax).sqrt());

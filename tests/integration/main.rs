@@ -5,3 +5,4 @@ mod determinism;
 mod kernel;
 mod neighbors;
 mod scenarios;
+mod soil;

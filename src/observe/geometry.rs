@@ -1,0 +1,42 @@
+//! Shape measurements shared by the observers: a robust front and a free-surface height.
+
+use crate::math::Real;
+use crate::particles::{Kind, Particles};
+
+/// Front of the medium particles of `material` along +x from `back`, robustly: particles are
+/// binned along x in bins of width `dx` starting at `back`; the front is the largest x (plus
+/// `dx/2`, the particle's own extent) in the run of bins that each hold at least 2 particles.
+/// Particles beyond the first bin with fewer are spray and do not count. Returned relative to
+/// `back` (m).
+pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
+    let mut bins: Vec<(u32, Real)> = Vec::new();
+    for i in 0..p.len() {
+        if p.kind[i] != Kind::Medium || p.material[i] != material {
+            continue;
+        }
+        let x = p.pos[i].x - back;
+        let b = (x / dx).floor().max(0.0) as usize;
+        if b >= bins.len() {
+            bins.resize(b + 1, (0, 0.0));
+        }
+        bins[b].0 += 1;
+        bins[b].1 = bins[b].1.max(x);
+    }
+    let mut front = 0.0;
+    for &(count, xmax) in &bins {
+        if count < 2 {
+            break;
+        }
+        front = xmax + 0.5 * dx;
+    }
+    front
+}
+
+/// Height above `floor` of the free surface at `x` (m): the highest particle of `material`
+/// within `dx` of `x` horizontally, plus `dx/2`; 0 where there is none.
+pub fn surface_height(p: &Particles, material: u16, x: Real, floor: Real, dx: Real) -> Real {
+    (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == material && (p.pos[i].x - x).abs() <= dx)
+        .map(|i| p.pos[i].y - floor + 0.5 * dx)
+        .fold(0.0, Real::max)
+}

@@ -1,0 +1,4 @@
+//! Elastic-perfectly-plastic soil after Bui, Fukagawa, Sako, Ohno (2008).
+pub mod artificial_stress_monaghan2000;
+pub mod drucker_prager_bui2008;
+pub mod rates;

@@ -1,0 +1,81 @@
+//! Rates of change of a soil particle, gathered from its neighbours (Bui et al. 2008):
+//! - momentum, seed eq. (8) with the full stress tensor, Monaghan viscosity and the optional
+//!   artificial stress: `a_i = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² - Π_ij I + f_ij^n (R_i + R_j))·∇_i W_ij + g`;
+//! - continuity, seed eq. (7), and the velocity gradient `L_i = Σ_j V_j (v_j - v_i) ⊗ ∇_i W_ij`
+//!   that drives the stress rate of `drucker_prager_bui2008`.
+//!   Free-slip walls are left out of `L` (they would impose a shear); no-slip walls enter with
+//!   their ghost velocity.
+
+use crate::kernels::CubicSpline;
+use crate::math::{Mat3, Real, Vec3};
+use crate::neighbors::CellList;
+use crate::particles::Kind;
+use crate::physics::viscosity::monaghan_pi;
+use crate::scenario::build::SoilModel;
+
+/// Read-only view of the particle fields a soil pass reads.
+pub struct SoilView<'a> {
+    pub kernel: CubicSpline,
+    pub soil: SoilModel,
+    pub gravity: Vec3,
+    pub no_slip: bool,
+    /// `W(Δd)`, the reference of the artificial stress's `f_ij`.
+    pub w_dx: Real,
+    pub kind: &'a [Kind],
+    pub pos: &'a [Vec3],
+    pub vel: &'a [Vec3],
+    pub visc_vel: &'a [Vec3],
+    pub rho: &'a [Real],
+    pub mass: &'a [Real],
+    pub stress: &'a [Mat3],
+    /// Artificial stress `R_i` per particle; empty when switched off.
+    pub art: &'a [Mat3],
+}
+
+/// Momentum of soil particle `i`, and its in-support neighbour count.
+#[inline]
+pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32) {
+    let s = &v.soil;
+    let h = v.kernel.h;
+    let (vi, rhoi) = (v.vel[i], v.rho[i]);
+    let si = v.stress[i] / (rhoi * rhoi);
+    let with_art = !v.art.is_empty();
+    let n_exp = s.art_exponent;
+    let mut acc = Vec3::zeros();
+    let mut pairs = 0u32;
+    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+        pairs += 1;
+        let rhoj = v.rho[j];
+        let mut t = si + v.stress[j] / (rhoj * rhoj);
+        if v.kind[j] != Kind::Wall || v.no_slip {
+            let vij = vi - v.visc_vel[j];
+            let pi = monaghan_pi(s.alpha, s.beta, h, &vij, &xij, r, s.wave_speed, 0.5 * (rhoi + rhoj));
+            t -= Mat3::identity() * pi;
+        }
+        if with_art && v.kind[j] != Kind::Wall {
+            let f = (v.kernel.w(r) / v.w_dx).powf(n_exp);
+            t += (v.art[i] + v.art[j]) * f;
+        }
+        acc += t * v.kernel.grad(&xij, r) * v.mass[j];
+    });
+    (acc + v.gravity, pairs)
+}
+
+/// `(Dρ/Dt, L)` of soil particle `i` with the current velocities.
+#[inline]
+pub fn soil_continuity(v: &SoilView, cells: &CellList, i: usize) -> (Real, Mat3) {
+    let vi = v.vel[i];
+    let mut drho = 0.0;
+    let mut l = Mat3::zeros();
+    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+        let grad = v.kernel.grad(&xij, r);
+        drho += v.mass[j] * (vi - v.vel[j]).dot(&grad);
+        let vj = match v.kind[j] {
+            Kind::Wall if !v.no_slip => return,
+            Kind::Wall => v.visc_vel[j],
+            _ => v.vel[j],
+        };
+        l += (vj - vi) * grad.transpose() * (v.mass[j] / v.rho[j]);
+    });
+    (drho, l)
+}
