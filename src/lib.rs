@@ -9,6 +9,7 @@ pub mod observe;
 pub mod particles;
 pub mod physics;
 pub mod report;
+pub mod rigid;
 pub mod runner;
 pub mod scenario;
 pub mod solver;

@@ -47,7 +47,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let file = loaded.path.display().to_string();
     let sc = &loaded.scenario;
     let scene = Scene::build(sc).map_err(|m| RunError::Input(format!("{file}: {m}")))?;
-    let mut observers = observe::build(&sc.observers, &scene);
+    let mut observers = observe::build(sc, &scene);
     let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
         .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     solver.relaxation_time = sc.numerics.relaxation_time;

@@ -50,7 +50,11 @@ impl DamBreak {
         let p = &s.scene.particles;
         let front = geometry::front(p, self.material, self.back, self.dx);
         let residual = (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == self.material && p.pos[i].x - self.back < 1.5 * self.dx)
+            .filter(|&i| {
+                p.kind[i] == Kind::Medium
+                    && p.material[i] == self.material
+                    && p.pos[i].x - self.back < 1.5 * self.dx
+            })
             .map(|i| p.pos[i].y - self.floor + 0.5 * self.dx)
             .fold(0.0, Real::max);
         (front, residual)

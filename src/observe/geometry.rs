@@ -36,7 +36,9 @@ pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
 /// within `dx` of `x` horizontally, plus `dx/2`; 0 where there is none.
 pub fn surface_height(p: &Particles, material: u16, x: Real, floor: Real, dx: Real) -> Real {
     (0..p.len())
-        .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == material && (p.pos[i].x - x).abs() <= dx)
+        .filter(|&i| {
+            p.kind[i] == Kind::Medium && p.material[i] == material && (p.pos[i].x - x).abs() <= dx
+        })
         .map(|i| p.pos[i].y - floor + 0.5 * dx)
         .fold(0.0, Real::max)
 }

@@ -1,5 +1,6 @@
 //! Observers: the measurements a scenario names. Each records columns of `timeseries.csv` at
 //! every output step and, at the end, turns them into metrics and figures.
+pub mod body;
 pub mod dam_break;
 pub mod geometry;
 pub mod hydrostatic;
@@ -30,8 +31,21 @@ pub trait Observer {
     ) -> Result<BTreeMap<String, Metric>, String>;
 }
 
-/// The observers a scenario names, bound to its scene.
-pub fn build(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>> {
+/// The observers a scenario names, bound to its scene, and one per rigid body.
+pub fn build(sc: &schema::Scenario, scene: &Scene) -> Vec<Box<dyn Observer>> {
+    let mut all = named(&sc.observers, scene);
+    for (k, b) in sc.bodies.iter().enumerate() {
+        all.push(Box::new(body::BodyObserver::new(
+            scene,
+            k,
+            b.drift_window,
+            sc.numerics.end_time,
+        )));
+    }
+    all
+}
+
+fn named(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>> {
     spec.iter()
         .map(|o| -> Box<dyn Observer> {
             match o {
@@ -41,12 +55,17 @@ pub fn build(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>>
                         scene.block(block).expect("validated"),
                     ))
                 }
-                schema::Observer::SoilCollapse { block, reference } => Box::new(soil_collapse::SoilCollapse::new(
+                schema::Observer::SoilCollapse { block, reference } => {
+                    Box::new(soil_collapse::SoilCollapse::new(
+                        scene,
+                        scene.block(block).expect("validated"),
+                        reference == "bui2008",
+                    ))
+                }
+                schema::Observer::SoilColumn { block } => Box::new(soil_column::SoilColumn::new(
                     scene,
                     scene.block(block).expect("validated"),
-                    reference == "bui2008",
                 )),
-                schema::Observer::SoilColumn { block } => Box::new(soil_column::SoilColumn::new(scene, scene.block(block).expect("validated"))),
                 schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(
                     scene,
                     scene.block(block).expect("validated"),

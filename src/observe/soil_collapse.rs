@@ -31,7 +31,14 @@ const BUI2008_RUNOUT: Real = 0.44;
 
 impl SoilCollapse {
     pub fn new(scene: &Scene, block: &BlockInfo, bui2008: bool) -> Self {
-        Self { back: block.min.x, floor: block.min.y, face: block.max.x, dx: scene.dx, material: block.material, bui2008 }
+        Self {
+            back: block.min.x,
+            floor: block.min.y,
+            face: block.max.x,
+            dx: scene.dx,
+            material: block.material,
+            bui2008,
+        }
     }
 }
 
@@ -45,20 +52,48 @@ impl Observer for SoilCollapse {
         vec![f, f - (self.face - self.back)]
     }
 
-    fn finish(&self, series: &TimeSeries, s: &Solver, out: Option<&Path>) -> Result<BTreeMap<String, Metric>, String> {
+    fn finish(
+        &self,
+        series: &TimeSeries,
+        s: &Solver,
+        out: Option<&Path>,
+    ) -> Result<BTreeMap<String, Metric>, String> {
         let p = &s.scene.particles;
-        let runout = series.column("front_m").and_then(|c| c.last().copied()).unwrap_or(0.0);
+        let runout = series
+            .column("front_m")
+            .and_then(|c| c.last().copied())
+            .unwrap_or(0.0);
         let mut m = BTreeMap::new();
-        m.insert("runout".into(), Metric::new(runout, "m", "final front distance from the back wall"));
+        m.insert(
+            "runout".into(),
+            Metric::new(runout, "m", "final front distance from the back wall"),
+        );
         let reference = pairs(BUI2008_SURFACE);
-        let surface: Vec<(Real, Real)> =
-            reference.iter().map(|&(x, _)| (x, geometry::surface_height(p, self.material, self.back + x, self.floor, self.dx))).collect();
+        let surface: Vec<(Real, Real)> = reference
+            .iter()
+            .map(|&(x, _)| {
+                (
+                    x,
+                    geometry::surface_height(p, self.material, self.back + x, self.floor, self.dx),
+                )
+            })
+            .collect();
         if self.bui2008 {
             m.insert(
                 "runout_rel_error".into(),
-                Metric::new((runout - BUI2008_RUNOUT) / BUI2008_RUNOUT, "-", "(run-out - 0.44 m) / 0.44 m, Bui et al. (2008) experiment"),
+                Metric::new(
+                    (runout - BUI2008_RUNOUT) / BUI2008_RUNOUT,
+                    "-",
+                    "(run-out - 0.44 m) / 0.44 m, Bui et al. (2008) experiment",
+                ),
             );
-            let rms = (reference.iter().zip(&surface).map(|(r, s)| (s.1 - r.1).powi(2)).sum::<Real>() / reference.len() as Real).sqrt();
+            let rms = (reference
+                .iter()
+                .zip(&surface)
+                .map(|(r, s)| (s.1 - r.1).powi(2))
+                .sum::<Real>()
+                / reference.len() as Real)
+                .sqrt();
             m.insert("surface_rms_distance".into(), Metric::new(rms, "m", "RMS vertical distance of the final SPH surface from the experiment's, at its 23 points"));
         }
         if let Some(dir) = out {
@@ -68,10 +103,21 @@ impl Observer for SoilCollapse {
                 .collect();
             let mut shape = vec![Series::markers("SPH particles (final)", pts)];
             if self.bui2008 {
-                shape.push(Series::line("experiment (Bui et al. 2008)", reference.clone()));
+                shape.push(Series::line(
+                    "experiment (Bui et al. 2008)",
+                    reference.clone(),
+                ));
             }
-            let collapse = Panel { title: format!("Final shape at t = {:.2} s", s.time), x_label: "x (m)".into(), y_label: "y (m)".into(), series: shape };
-            let (t, f) = (series.column("time_s").unwrap_or_default(), series.column("front_m").unwrap_or_default());
+            let collapse = Panel {
+                title: format!("Final shape at t = {:.2} s", s.time),
+                x_label: "x (m)".into(),
+                y_label: "y (m)".into(),
+                series: shape,
+            };
+            let (t, f) = (
+                series.column("time_s").unwrap_or_default(),
+                series.column("front_m").unwrap_or_default(),
+            );
             let front = Panel {
                 title: "Front".into(),
                 x_label: "time (s)".into(),

@@ -74,7 +74,7 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
 pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
     let w = &v.water;
     let (vi, rhoi) = (v.vel[i], v.rho[i]);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0;
+    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && v.kind[i] == Kind::Medium;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
     let mut drho = 0.0;

@@ -3,12 +3,13 @@
 
 use super::schema::{self, Scenario, Slip};
 use crate::kernels::CubicSpline;
+use crate::math::Mat3;
 use crate::math::{Real, Vec3};
 use crate::neighbors::Domain;
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Tait;
 use crate::physics::soil::drucker_prager_bui2008::DruckerPrager;
-use crate::math::Mat3;
+use crate::rigid::{Bodies, RigidBody, Variant};
 
 /// Water as the solver needs it.
 #[derive(Clone, Copy, Debug)]
@@ -62,6 +63,10 @@ pub struct Scene {
     /// Material names by index; walls are the last entry, "wall".
     pub material_names: Vec<String>,
     pub blocks: Vec<BlockInfo>,
+    /// The rigid bodies (empty: no coupling at all).
+    pub bodies: Bodies,
+    /// Initial velocity and angular velocity of each body.
+    pub body_motion: Vec<(Vec3, Vec3)>,
 }
 
 fn v3(a: &[f64; 3]) -> Vec3 {
@@ -99,14 +104,25 @@ impl Scene {
         let kernel = CubicSpline::new(h);
         let soil = s.materials.iter().find_map(|m| match m {
             schema::Material::Soil(m) => {
-                let dp = DruckerPrager::new(m.young_modulus, m.poisson_ratio, m.friction_angle, m.dilatancy_angle, m.cohesion, m.dp_fit);
+                let dp = DruckerPrager::new(
+                    m.young_modulus,
+                    m.poisson_ratio,
+                    m.friction_angle,
+                    m.dilatancy_angle,
+                    m.cohesion,
+                    m.dp_fit,
+                );
                 Some(SoilModel {
                     rho0: m.density,
                     dp,
                     phi: m.friction_angle.to_radians(),
                     alpha: m.viscosity_alpha,
                     beta: m.viscosity_beta,
-                    art_epsilon: m.artificial_stress.unwrap_or(if m.cohesion > 0.0 { 0.5 } else { 0.0 }),
+                    art_epsilon: m.artificial_stress.unwrap_or(if m.cohesion > 0.0 {
+                        0.5
+                    } else {
+                        0.0
+                    }),
                     art_exponent: kernel.w(0.0) / kernel.w(dx),
                     wave_speed: dp.wave_speed(m.density),
                 })
@@ -143,13 +159,24 @@ impl Scene {
                                 if b.geostatic {
                                     let syy = -sm.rho0 * gravity.norm() * (top - x.y);
                                     let k0 = 1.0 - sm.phi.sin();
-                                    sigma = Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
+                                    sigma =
+                                        Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
                                 }
                                 (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
                             }
-                            (None, None) => return Err("a block needs a water or soil material".into()),
+                            (None, None) => {
+                                return Err("a block needs a water or soil material".into())
+                            }
                         };
-                        p.push(Kind::Medium, mat, u32::MAX, x, rho, rho * dx * dx * dx, pressure);
+                        p.push(
+                            Kind::Medium,
+                            mat,
+                            u32::MAX,
+                            x,
+                            rho,
+                            rho * dx * dx * dx,
+                            pressure,
+                        );
                         if let Some(sigma) = stress {
                             p.stress.push(sigma);
                         }
@@ -157,9 +184,49 @@ impl Scene {
                 }
             }
         }
-        let wall_rho = water.map(|w| w.eos.rho0).or(soil.map(|s| s.rho0)).unwrap_or(1000.0);
+        let wall_rho = water
+            .map(|w| w.eos.rho0)
+            .or(soil.map(|s| s.rho0))
+            .unwrap_or(1000.0);
         for t in &s.walls {
             add_tank(&mut p, t, &domain, dx, wall_material, wall_rho);
+        }
+        let mut bodies = Bodies::default();
+        let mut body_motion = Vec::new();
+        for (bi, b) in s.bodies.iter().enumerate() {
+            let mat = material_names.len() as u16;
+            material_names.push(b.name.clone());
+            let n: Vec<usize> = (0..3).map(|a| count(b.size[a], dx).max(1)).collect();
+            let centre = v3(&b.center);
+            let first = p.len() as u32;
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let off = Vec3::new(
+                            i as Real + 0.5 - 0.5 * n[0] as Real,
+                            j as Real + 0.5 - 0.5 * n[1] as Real,
+                            k as Real + 0.5 - 0.5 * n[2] as Real,
+                        );
+                        p.push(
+                            Kind::Body,
+                            mat,
+                            bi as u32,
+                            centre + off * dx,
+                            b.density,
+                            b.density * dx * dx * dx,
+                            0.0,
+                        );
+                    }
+                }
+            }
+            let ids: Vec<u32> = (first..p.len() as u32).collect();
+            let pos: Vec<Vec3> = ids.iter().map(|&id| p.pos[id as usize]).collect();
+            let mass: Vec<Real> = ids.iter().map(|&id| p.mass[id as usize]).collect();
+            let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
+            bodies
+                .bodies
+                .push(RigidBody::new(&b.name, variant, b.density, ids, &pos, mass));
+            body_motion.push((v3(&b.velocity), v3(&b.angular_velocity)));
         }
         if soil.is_some() {
             p.stress.resize(p.len(), Mat3::zeros());
@@ -194,6 +261,8 @@ impl Scene {
             slip,
             material_names,
             blocks,
+            bodies,
+            body_motion,
         })
     }
 

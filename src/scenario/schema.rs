@@ -25,6 +25,8 @@ pub struct Scenario {
     #[serde(default)]
     pub walls: Vec<Tank>,
     #[serde(default)]
+    pub bodies: Vec<Body>,
+    #[serde(default)]
     pub observers: Vec<Observer>,
 }
 
@@ -196,6 +198,37 @@ pub struct Block {
     /// Start a soil block from the geostatic stress `σ_yy = -ρ g (max.y - y)`, `σ_xx = σ_zz = K0 σ_yy`, `K0 = 1 - sin φ`.
     #[serde(default)]
     pub geostatic: bool,
+}
+
+/// A rigid body: a box of particles on the lattice, moved by a PMS variant.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    pub name: String,
+    /// Centre of the box (m).
+    pub center: [f64; 3],
+    /// Extent along x, y, z (m); a standing person is [0.3, 2.0, 0.3].
+    pub size: [f64; 3],
+    /// Density (kg/m³); a person is about 1000.
+    pub density: f64,
+    /// PMS variant: paper, mass-weighted, momentum-centre, exact-rotation, density-reset,
+    /// newton-euler, recommended.
+    #[serde(default = "default_variant")]
+    pub variant: String,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// Initial angular velocity (rad/s).
+    #[serde(default)]
+    pub angular_velocity: [f64; 3],
+    /// Time window [start, end] (s) of the linear fit of dy(t) that gives the drift rate;
+    /// default: the second half of the run.
+    #[serde(default)]
+    pub drift_window: Option<[f64; 2]>,
+}
+
+fn default_variant() -> String {
+    "paper".into()
 }
 
 /// A tank of fixed wall particles around an inner box, open on the faces listed.

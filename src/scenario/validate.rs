@@ -88,7 +88,9 @@ impl Scenario {
         self.validate_geometry()?;
         for (k, o) in self.observers.iter().enumerate() {
             let block = match o {
-                Observer::HydrostaticPressure { block } | Observer::DamBreak { block } | Observer::SoilColumn { block } => block,
+                Observer::HydrostaticPressure { block }
+                | Observer::DamBreak { block }
+                | Observer::SoilColumn { block } => block,
                 Observer::SoilCollapse { block, reference } => {
                     if reference != "bui2008" && reference != "none" {
                         return Err(format!("key `observers[{k}].reference` = \"{reference}\": must be \"bui2008\" or \"none\""));
@@ -97,10 +99,20 @@ impl Scenario {
                 }
             };
             let Some(b) = self.blocks.iter().find(|b| &b.name == block) else {
-                return Err(format!("key `observers[{k}].block` = \"{block}\": no block of that name"));
+                return Err(format!(
+                    "key `observers[{k}].block` = \"{block}\": no block of that name"
+                ));
             };
-            let is_soil = self.materials.iter().any(|m| m.name() == b.material && matches!(m, Material::Soil(_)));
-            if is_soil != matches!(o, Observer::SoilColumn { .. } | Observer::SoilCollapse { .. }) {
+            let is_soil = self
+                .materials
+                .iter()
+                .any(|m| m.name() == b.material && matches!(m, Material::Soil(_)));
+            if is_soil
+                != matches!(
+                    o,
+                    Observer::SoilColumn { .. } | Observer::SoilCollapse { .. }
+                )
+            {
                 return Err(format!(
                     "key `observers[{k}].block` = \"{block}\": this observer needs a {} block",
                     if is_soil { "water" } else { "soil" }
@@ -131,16 +143,25 @@ impl Scenario {
                         w.viscosity_alpha,
                     )?;
                     non_negative(&format!("materials[{k}].viscosity_beta"), w.viscosity_beta)?;
-                    non_negative(&format!("materials[{k}].diffusion_delta"), w.diffusion_delta)?;
+                    non_negative(
+                        &format!("materials[{k}].diffusion_delta"),
+                        w.diffusion_delta,
+                    )?;
                 }
                 Material::Soil(s) => {
                     positive(&format!("materials[{k}].density"), s.density)?;
                     positive(&format!("materials[{k}].young_modulus"), s.young_modulus)?;
                     if !(s.poisson_ratio >= 0.0 && s.poisson_ratio < 0.5) {
-                        return Err(format!("key `materials[{k}].poisson_ratio` = {}: must be in [0, 0.5)", s.poisson_ratio));
+                        return Err(format!(
+                            "key `materials[{k}].poisson_ratio` = {}: must be in [0, 0.5)",
+                            s.poisson_ratio
+                        ));
                     }
                     if !(s.friction_angle >= 0.0 && s.friction_angle < 90.0) {
-                        return Err(format!("key `materials[{k}].friction_angle` = {}: must be in [0, 90) degrees", s.friction_angle));
+                        return Err(format!(
+                            "key `materials[{k}].friction_angle` = {}: must be in [0, 90) degrees",
+                            s.friction_angle
+                        ));
                     }
                     if !(s.dilatancy_angle >= 0.0 && s.dilatancy_angle <= s.friction_angle) {
                         return Err(format!(
@@ -149,7 +170,10 @@ impl Scenario {
                         ));
                     }
                     non_negative(&format!("materials[{k}].cohesion"), s.cohesion)?;
-                    non_negative(&format!("materials[{k}].viscosity_alpha"), s.viscosity_alpha)?;
+                    non_negative(
+                        &format!("materials[{k}].viscosity_alpha"),
+                        s.viscosity_alpha,
+                    )?;
                     non_negative(&format!("materials[{k}].viscosity_beta"), s.viscosity_beta)?;
                     if let Some(e) = s.artificial_stress {
                         non_negative(&format!("materials[{k}].artificial_stress"), e)?;
@@ -160,10 +184,21 @@ impl Scenario {
                 }
             }
         }
-        let waters = self.materials.iter().filter(|m| matches!(m, Material::Water(_))).count();
-        let soils = self.materials.iter().filter(|m| matches!(m, Material::Soil(_))).count();
+        let waters = self
+            .materials
+            .iter()
+            .filter(|m| matches!(m, Material::Water(_)))
+            .count();
+        let soils = self
+            .materials
+            .iter()
+            .filter(|m| matches!(m, Material::Soil(_)))
+            .count();
         if waters + soils > 1 {
-            return Err("key `materials`: one medium material (water or soil) per scene is supported".into());
+            return Err(
+                "key `materials`: one medium material (water or soil) per scene is supported"
+                    .into(),
+            );
         }
         Ok(())
     }
@@ -248,8 +283,60 @@ impl Scenario {
         if estimate > 5.0e7 {
             return Err(format!("key `numerics.spacing` = {dx}: the scene would have about {estimate:.0} particles (limit 5e7)"));
         }
-        if self.blocks.is_empty() {
-            return Err("key `blocks`: the scene has no medium particles".into());
+        for (k, b) in self.bodies.iter().enumerate() {
+            let key = format!("bodies[{k}]");
+            finite3(&format!("{key}.center"), &b.center)?;
+            finite3(&format!("{key}.velocity"), &b.velocity)?;
+            finite3(&format!("{key}.angular_velocity"), &b.angular_velocity)?;
+            positive(&format!("{key}.density"), b.density)?;
+            for a in 0..3 {
+                positive(&format!("{key}.size"), b.size[a])?;
+                if b.size[a] < dx * (1.0 - 1e-9) {
+                    return Err(format!(
+                        "key `{key}.size` = {:?}: smaller than numerics.spacing ({dx} m) along {}",
+                        b.size, AXES[a]
+                    ));
+                }
+                let (lo, hi) = (b.center[a] - 0.5 * b.size[a], b.center[a] + 0.5 * b.size[a]);
+                if lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9 {
+                    return Err(format!(
+                        "key `{key}.center` = {:?}: the body leaves the domain along {}",
+                        b.center, AXES[a]
+                    ));
+                }
+            }
+            if crate::rigid::Variant::by_name(&b.variant).is_none() {
+                return Err(format!(
+                    "key `{key}.variant` = \"{}\": unknown (known: {})",
+                    b.variant,
+                    crate::rigid::Variant::names().join(", ")
+                ));
+            }
+            if self.bodies[..k].iter().any(|o| o.name == b.name) {
+                return Err(format!("key `{key}.name` = \"{}\": used twice", b.name));
+            }
+            if let Some([t0, t1]) = b.drift_window {
+                if !(t0.is_finite() && t1.is_finite() && t0 >= 0.0 && t1 > t0) {
+                    return Err(format!(
+                        "key `{key}.drift_window` = [{t0}, {t1}]: must be 0 <= start < end"
+                    ));
+                }
+            }
+            let overlaps = |lo: &[f64; 3], hi: &[f64; 3]| {
+                (0..3).all(|a| {
+                    b.center[a] - 0.5 * b.size[a] < hi[a] - 1e-9
+                        && lo[a] < b.center[a] + 0.5 * b.size[a] - 1e-9
+                })
+            };
+            if let Some(o) = self.blocks.iter().find(|o| overlaps(&o.min, &o.max)) {
+                return Err(format!(
+                    "key `{key}.center` = {:?}: the body overlaps block \"{}\"",
+                    b.center, o.name
+                ));
+            }
+        }
+        if self.blocks.is_empty() && self.bodies.is_empty() {
+            return Err("key `blocks`: the scene has no medium particles and no body".into());
         }
         Ok(())
     }

@@ -11,7 +11,9 @@
 //! 5. force pass: momentum of every medium particle; kick `v += a dt`, then `x += v dt/2`;
 //! 6. continuity pass with the new velocities: `Dρ/Dt` (and for soil the velocity gradient and
 //!    the Drucker-Prager stress rate), then the second half update of stage 2;
-//! 7. blow-up checks (NaN, runaway speed, a particle out of the domain).
+//! 7. rigid bodies (only if the scene has bodies): their particles, computed like the medium
+//!    with the body's own density, get the rigid motion of their PMS variant (`rigid`);
+//! 8. blow-up checks (NaN, runaway speed, a particle out of the domain).
 //!
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
 //! from neighbours and write only their own particle, so the result is bit-for-bit the same on
@@ -70,6 +72,10 @@ pub struct Solver {
     art: Vec<Mat3>,
     wall_sums: Vec<WallSums>,
     has_walls: bool,
+    /// Slot of each particle id after the last sort.
+    slot: Vec<usize>,
+    /// Equation of state of each body's particles (water scenes): Tait with the body density.
+    body_eos: Vec<crate::physics::eos::Tait>,
 }
 
 impl Solver {
@@ -83,7 +89,11 @@ impl Solver {
         let n = scene.particles.len();
         let has_walls = scene.particles.kind.contains(&Kind::Wall);
         if let Some(k) = (0..n).find(|&k| !scene.domain.contains(&scene.particles.pos[k])) {
-            return Err(format!("particle {} at {:?} starts outside the domain", k, scene.particles.pos[k].as_slice()));
+            return Err(format!(
+                "particle {} at {:?} starts outside the domain",
+                k,
+                scene.particles.pos[k].as_slice()
+            ));
         }
         let signal = match medium {
             Medium::Water(w) => w.eos.c0,
@@ -107,8 +117,22 @@ impl Solver {
             art: Vec::new(),
             wall_sums: vec![WallSums::default(); n],
             has_walls,
+            slot: Vec::new(),
+            body_eos: Vec::new(),
             scene,
         };
+        if let Medium::Water(w) = medium {
+            s.body_eos = s
+                .scene
+                .bodies
+                .bodies
+                .iter()
+                .map(|b| crate::physics::eos::Tait {
+                    rho0: b.density,
+                    ..w.eos
+                })
+                .collect();
+        }
         if matches!(medium, Medium::Soil(_)) {
             s.scene.particles.dstress = vec![Mat3::zeros(); n];
             let rho = &s.scene.particles.rho;
@@ -116,6 +140,9 @@ impl Solver {
             let _ = rho;
         }
         s.sort();
+        for (b, &(v, w)) in s.scene.bodies.bodies.iter_mut().zip(&s.scene.body_motion) {
+            b.set_motion(&mut s.scene.particles, &s.slot, v, w);
+        }
         s.walls();
         s.continuity();
         Ok(s)
@@ -129,6 +156,14 @@ impl Solver {
     pub fn sort(&mut self) {
         let order = self.cells.sort(&self.scene.particles.pos);
         self.scene.particles.reorder(&order);
+        if !self.scene.bodies.is_empty() {
+            self.slot = self.scene.particles.slots_by_id();
+        }
+    }
+
+    /// Slot of each particle id after the last sort (filled only when the scene has bodies).
+    pub fn slots(&self) -> &[usize] {
+        &self.slot
     }
 
     fn water_view(&self, w: WaterModel) -> WaterView<'_> {
@@ -177,12 +212,13 @@ impl Solver {
         }
         let (kernel, cells, gravity) = (self.scene.kernel, &self.cells, self.scene.gravity);
         let soil = matches!(self.medium, Medium::Soil(_));
-        let (kind, pos, vel, rho, pr, stress) = (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
+        let (kind, pos, vel, rho, pr, stress) =
+            (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         par_map(&mut self.wall_sums, |i| {
             let mut s = WallSums::default();
             if kind[i] == Kind::Wall {
                 cells.for_each_neighbor(i, pos, |j, xij, r| {
-                    if kind[j] == Kind::Medium {
+                    if kind[j] != Kind::Wall {
                         let w = kernel.w(r);
                         s.add(w, pr[j], rho[j], &xij, &vel[j]);
                         if soil {
@@ -217,7 +253,13 @@ impl Solver {
         match self.medium {
             Medium::Water(w) => {
                 let (view, cells) = (self.water_view(w), &self.cells);
-                par_map(&mut drho, |i| if view.kind[i] == Kind::Medium { water_continuity(&view, cells, i) } else { 0.0 });
+                par_map(&mut drho, |i| {
+                    if view.kind[i] != Kind::Wall {
+                        water_continuity(&view, cells, i)
+                    } else {
+                        0.0
+                    }
+                });
             }
             Medium::Soil(s) => {
                 let mut dstress = std::mem::take(&mut self.scene.particles.dstress);
@@ -225,7 +267,7 @@ impl Solver {
                     let (view, cells) = (self.soil_view(s), &self.cells);
                     let mut both = vec![(0.0, Mat3::zeros()); drho.len()];
                     par_map(&mut both, |i| {
-                        if view.kind[i] == Kind::Medium {
+                        if view.kind[i] != Kind::Wall {
                             let (d, l) = soil_continuity(&view, cells, i);
                             (d, s.dp.stress_rate(&view.stress[i], &l))
                         } else {
@@ -249,24 +291,37 @@ impl Solver {
         let (kind, drho) = (&p.kind, &p.drho);
         match self.medium {
             Medium::Water(w) => {
-                let mut unused: Vec<()> = vec![(); 0];
-                let _ = &mut unused;
-                p.rho.iter_mut().zip(p.pressure.iter_mut()).enumerate().for_each(|(i, (rho, pr))| {
-                    if kind[i] == Kind::Medium {
-                        *rho += drho[i] * half;
-                        *pr = w.eos.pressure(*rho);
-                    }
-                });
+                let (body, body_eos) = (&p.body, &self.body_eos);
+                p.rho
+                    .iter_mut()
+                    .zip(p.pressure.iter_mut())
+                    .enumerate()
+                    .for_each(|(i, (rho, pr))| match kind[i] {
+                        Kind::Medium => {
+                            *rho += drho[i] * half;
+                            *pr = w.eos.pressure(*rho);
+                        }
+                        Kind::Body => {
+                            *rho += drho[i] * half;
+                            *pr = body_eos[body[i] as usize].pressure(*rho);
+                        }
+                        Kind::Wall => {}
+                    });
             }
             Medium::Soil(s) => {
                 let dstress = &p.dstress;
-                par_zip3(&mut p.rho, &mut p.pressure, &mut p.stress, |i, rho, pr, sigma| {
-                    if kind[i] == Kind::Medium {
-                        *rho += drho[i] * half;
-                        *sigma = s.dp.return_map(&(*sigma + dstress[i] * half));
-                        *pr = -sigma.trace() / 3.0;
-                    }
-                });
+                par_zip3(
+                    &mut p.rho,
+                    &mut p.pressure,
+                    &mut p.stress,
+                    |i, rho, pr, sigma| {
+                        if kind[i] != Kind::Wall {
+                            *rho += drho[i] * half;
+                            *sigma = s.dp.return_map(&(*sigma + dstress[i] * half));
+                            *pr = -sigma.trace() / 3.0;
+                        }
+                    },
+                );
             }
         }
     }
@@ -275,26 +330,49 @@ impl Solver {
     fn drift(&mut self, dt: Real) {
         let p = &mut self.scene.particles;
         let (kind, domain) = (&p.kind, &self.scene.domain);
-        let mut dummy = vec![0u8; 0];
-        let _ = &mut dummy;
-        p.pos.iter_mut().zip(p.vel.iter()).enumerate().for_each(|(i, (x, v))| {
-            if kind[i] == Kind::Medium {
-                *x += *v * dt;
-                domain.wrap(x);
-            }
-        });
+        p.pos
+            .iter_mut()
+            .zip(p.vel.iter())
+            .enumerate()
+            .for_each(|(i, (x, v))| {
+                if kind[i] != Kind::Wall {
+                    *x += *v * dt;
+                    domain.wrap(x);
+                }
+            });
     }
 
     /// Advances one step of at most `dt_max` seconds; returns the step taken.
     pub fn step(&mut self, dt_max: Real) -> Result<Real, BlowUp> {
         let h = self.scene.kernel.h;
+        let has_bodies = !self.scene.bodies.is_empty();
+        if has_bodies {
+            self.scene
+                .bodies
+                .begin_step(&self.scene.particles, &self.slot);
+        }
         // Stage 1.
         let dt = {
             let p = &self.scene.particles;
             let (kind, vel, rho) = (&p.kind, &p.vel, &p.rho);
             let signal = match self.medium {
-                Medium::Water(w) => par_max(kind.len(), |i| if kind[i] == Kind::Medium { w.eos.sound_speed(rho[i]) + vel[i].norm() } else { 0.0 }),
-                Medium::Soil(s) => s.wave_speed + par_max(kind.len(), |i| if kind[i] == Kind::Medium { vel[i].norm() } else { 0.0 }),
+                Medium::Water(w) => par_max(kind.len(), |i| {
+                    if kind[i] != Kind::Wall {
+                        w.eos.sound_speed(rho[i]) + vel[i].norm()
+                    } else {
+                        0.0
+                    }
+                }),
+                Medium::Soil(s) => {
+                    s.wave_speed
+                        + par_max(kind.len(), |i| {
+                            if kind[i] != Kind::Wall {
+                                vel[i].norm()
+                            } else {
+                                0.0
+                            }
+                        })
+                }
             };
             timestep::cfl_dt(h, self.cfl, signal, self.amax).min(dt_max)
         };
@@ -310,23 +388,54 @@ impl Solver {
         {
             let p = &mut self.scene.particles;
             let (kind, acc) = (&p.kind, &self.acc);
-            let damping = if self.time < self.relaxation_time { (-20.0 * dt / self.relaxation_time).exp() } else { 1.0 };
+            let damping = if self.time < self.relaxation_time {
+                (-20.0 * dt / self.relaxation_time).exp()
+            } else {
+                1.0
+            };
             p.vel.iter_mut().enumerate().for_each(|(i, v)| {
-                if kind[i] == Kind::Medium {
+                if kind[i] != Kind::Wall {
                     *v = (*v + acc[i] * dt) * damping;
                 }
             });
         }
         self.drift(half);
-        // Stage 6.
+        // Stage 6 (and 7 for the bodies whose variant corrects before the continuity pass).
+        let gravity = self.scene.gravity;
+        if has_bodies {
+            self.scene.bodies.correct(
+                &mut self.scene.particles,
+                &self.slot,
+                &self.acc,
+                &gravity,
+                dt,
+                true,
+            );
+        }
         self.continuity();
         self.half_update(half);
+        if has_bodies {
+            self.scene.bodies.correct(
+                &mut self.scene.particles,
+                &self.slot,
+                &self.acc,
+                &gravity,
+                dt,
+                false,
+            );
+        }
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
-        // Stage 7.
-        timestep::check(&self.scene.particles, &self.scene.domain, self.max_speed, self.steps, self.time)
-            .map(|_| dt)
+        // Stage 8.
+        timestep::check(
+            &self.scene.particles,
+            &self.scene.domain,
+            self.max_speed,
+            self.steps,
+            self.time,
+        )
+        .map(|_| dt)
     }
 
     /// Stage 5's pass: accelerations of every medium particle.
@@ -334,20 +443,46 @@ impl Solver {
         let mut force = std::mem::take(&mut self.force);
         match self.medium {
             Medium::Water(w) => {
-                let rho = &self.scene.particles.rho;
-                par_map(&mut self.sound, |i| w.eos.sound_speed(rho[i]));
+                let (rho, kind, body, body_eos) = (
+                    &self.scene.particles.rho,
+                    &self.scene.particles.kind,
+                    &self.scene.particles.body,
+                    &self.body_eos,
+                );
+                par_map(&mut self.sound, |i| match kind[i] {
+                    Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
+                    _ => w.eos.sound_speed(rho[i]),
+                });
                 let (view, cells) = (self.water_view(w), &self.cells);
-                par_map(&mut force, |i| if view.kind[i] == Kind::Medium { water_acceleration(&view, cells, i) } else { (Vec3::zeros(), 0) });
+                par_map(&mut force, |i| {
+                    if view.kind[i] != Kind::Wall {
+                        water_acceleration(&view, cells, i)
+                    } else {
+                        (Vec3::zeros(), 0)
+                    }
+                });
             }
             Medium::Soil(s) => {
                 if s.art_epsilon > 0.0 {
                     let p = &self.scene.particles;
                     self.art.resize(p.len(), Mat3::zeros());
                     let (stress, rho, kind) = (&p.stress, &p.rho, &p.kind);
-                    par_map(&mut self.art, |i| if kind[i] == Kind::Medium { artificial_stress(&stress[i], rho[i], s.art_epsilon) } else { Mat3::zeros() });
+                    par_map(&mut self.art, |i| {
+                        if kind[i] != Kind::Wall {
+                            artificial_stress(&stress[i], rho[i], s.art_epsilon)
+                        } else {
+                            Mat3::zeros()
+                        }
+                    });
                 }
                 let (view, cells) = (self.soil_view(s), &self.cells);
-                par_map(&mut force, |i| if view.kind[i] == Kind::Medium { soil_acceleration(&view, cells, i) } else { (Vec3::zeros(), 0) });
+                par_map(&mut force, |i| {
+                    if view.kind[i] != Kind::Wall {
+                        soil_acceleration(&view, cells, i)
+                    } else {
+                        (Vec3::zeros(), 0)
+                    }
+                });
             }
         }
         let mut pairs = 0u64;

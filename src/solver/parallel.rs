@@ -8,11 +8,19 @@ const CHUNK: usize = 512;
 
 /// `out[i] = f(i)` for every particle, in parallel.
 pub fn par_map<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
-    out.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, o)| *o = f(i));
+    out.par_iter_mut()
+        .with_min_len(CHUNK)
+        .enumerate()
+        .for_each(|(i, o)| *o = f(i));
 }
 
 /// `f(i, &mut a[i], &mut b[i], &mut c[i])` for every particle, in parallel.
-pub fn par_zip3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C], f: impl Fn(usize, &mut A, &mut B, &mut C) + Sync + Send) {
+pub fn par_zip3<A: Send, B: Send, C: Send>(
+    a: &mut [A],
+    b: &mut [B],
+    c: &mut [C],
+    f: impl Fn(usize, &mut A, &mut B, &mut C) + Sync + Send,
+) {
     a.par_iter_mut()
         .zip(b.par_iter_mut())
         .zip(c.par_iter_mut())
@@ -23,5 +31,9 @@ pub fn par_zip3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C]
 
 /// The largest value of `f(i)` over all particles (exact, so independent of the order).
 pub fn par_max(n: usize, f: impl Fn(usize) -> Real + Sync + Send) -> Real {
-    (0..n).into_par_iter().with_min_len(CHUNK).map(f).reduce(|| 0.0, Real::max)
+    (0..n)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(f)
+        .reduce(|| 0.0, Real::max)
 }

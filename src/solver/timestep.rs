@@ -38,7 +38,7 @@ pub fn check(
 ) -> Result<(), BlowUp> {
     let mut worst: Option<(u32, String)> = None;
     for i in 0..p.len() {
-        if p.kind[i] != Kind::Medium {
+        if p.kind[i] == Kind::Wall {
             continue;
         }
         let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);

@@ -30,7 +30,11 @@ fn a_trial_stress_outside_the_cone_returns_onto_it() {
     assert!(dp.yield_function(&trial) > 0.0);
     let back = dp.return_map(&trial);
     let scale = sqrt_j2(&trial);
-    assert!(dp.yield_function(&back).abs() < 1e-12 * scale, "f = {}", dp.yield_function(&back));
+    assert!(
+        dp.yield_function(&back).abs() < 1e-12 * scale,
+        "f = {}",
+        dp.yield_function(&back)
+    );
     // Scaling keeps the mean stress.
     assert_relative_eq!(back.trace(), trial.trace(), max_relative = 1e-14);
 }
@@ -55,7 +59,7 @@ fn a_rigid_rotation_keeps_the_stress_invariants() {
     let sigma0 = Mat3::new(-3e4, 2e3, 1e3, 2e3, -5e4, -4e3, 1e3, -4e3, -2e4);
     let w = Vec3::new(0.3, -1.1, 0.7); // rad/s
     let spin = w.cross_matrix(); // L for v = w × x
-    // Instantaneous: no change of I1 or J2.
+                                 // Instantaneous: no change of I1 or J2.
     let rate = dp.stress_rate(&sigma0, &spin);
     let (_, s) = split(&sigma0);
     assert!(rate.trace().abs() < 1e-9 * sigma0.norm());
@@ -72,7 +76,12 @@ fn a_rigid_rotation_keeps_the_stress_invariants() {
         sig += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
     }
     let r = nalgebra::Rotation3::new(w).into_inner();
-    assert_relative_eq!(sig, r * sigma0 * r.transpose(), max_relative = 1e-9, epsilon = 1e-6);
+    assert_relative_eq!(
+        sig,
+        r * sigma0 * r.transpose(),
+        max_relative = 1e-9,
+        epsilon = 1e-6
+    );
 }
 
 #[test]
@@ -84,7 +93,10 @@ fn with_no_friction_and_a_large_cohesion_the_soil_stays_elastic() {
     let ev = eps.trace();
     for _ in 0..100 {
         let rate = dp.stress_rate(&sig, &l);
-        let elastic = sig * spin.transpose() + spin * sig + (eps - Mat3::identity() * (ev / 3.0)) * (2.0 * dp.shear) + Mat3::identity() * (dp.bulk * ev);
+        let elastic = sig * spin.transpose()
+            + spin * sig
+            + (eps - Mat3::identity() * (ev / 3.0)) * (2.0 * dp.shear)
+            + Mat3::identity() * (dp.bulk * ev);
         assert_relative_eq!(rate, elastic, max_relative = 1e-12);
         sig = dp.return_map(&(sig + rate * 1e-2));
     }

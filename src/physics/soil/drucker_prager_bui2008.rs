@@ -35,7 +35,14 @@ pub struct DruckerPrager {
 impl DruckerPrager {
     /// From Young's modulus E (Pa), Poisson's ratio ν, friction angle φ, dilatancy ψ (degrees)
     /// and cohesion C (Pa).
-    pub fn new(young: Real, poisson: Real, phi_deg: Real, psi_deg: Real, cohesion: Real, fit: DpFit) -> Self {
+    pub fn new(
+        young: Real,
+        poisson: Real,
+        phi_deg: Real,
+        psi_deg: Real,
+        cohesion: Real,
+        fit: DpFit,
+    ) -> Self {
         let (phi, psi) = (phi_deg.to_radians(), psi_deg.to_radians());
         let alpha = |a: Real| match fit {
             DpFit::PlaneStrain => a.tan() / (9.0 + 12.0 * a.tan().powi(2)).sqrt(),
@@ -43,7 +50,9 @@ impl DruckerPrager {
         };
         let k_c = match fit {
             DpFit::PlaneStrain => 3.0 * cohesion / (9.0 + 12.0 * phi.tan().powi(2)).sqrt(),
-            DpFit::CompressionCone => 6.0 * cohesion * phi.cos() / (3f64.sqrt() * (3.0 - phi.sin())),
+            DpFit::CompressionCone => {
+                6.0 * cohesion * phi.cos() / (3f64.sqrt() * (3.0 - phi.sin()))
+            }
         };
         Self {
             bulk: young / (3.0 * (1.0 - 2.0 * poisson)),
@@ -71,15 +80,20 @@ impl DruckerPrager {
         let e_dev = eps - Mat3::identity() * (ev / 3.0);
         let (i1, s) = split(sigma);
         let sqrt_j2 = (0.5 * s.norm_squared()).sqrt();
-        let mut rate = sigma * spin.transpose() + spin * sigma + e_dev * (2.0 * self.shear) + Mat3::identity() * (self.bulk * ev);
+        let mut rate = sigma * spin.transpose()
+            + spin * sigma
+            + e_dev * (2.0 * self.shear)
+            + Mat3::identity() * (self.bulk * ev);
         let f = sqrt_j2 + self.alpha_phi * i1 - self.k_c;
         let tol = 1e-9 * (self.k_c + self.alpha_phi * i1.abs() + sqrt_j2).max(1e-12);
         if f >= -tol && sqrt_j2 > 0.0 {
             let g_over = self.shear / sqrt_j2;
-            let lambda = (3.0 * self.alpha_phi * self.bulk * ev + g_over * s.component_mul(&eps).sum())
+            let lambda = (3.0 * self.alpha_phi * self.bulk * ev
+                + g_over * s.component_mul(&eps).sum())
                 / (9.0 * self.alpha_phi * self.alpha_psi * self.bulk + self.shear);
             if lambda > 0.0 {
-                rate -= (Mat3::identity() * (3.0 * self.alpha_psi * self.bulk) + s * g_over) * lambda;
+                rate -=
+                    (Mat3::identity() * (3.0 * self.alpha_psi * self.bulk) + s * g_over) * lambda;
             }
         }
         rate
@@ -101,7 +115,11 @@ impl DruckerPrager {
         let sqrt_j2 = (0.5 * s.norm_squared()).sqrt();
         let limit = -self.alpha_phi * i1 + self.k_c;
         if limit < sqrt_j2 {
-            let r = if sqrt_j2 > 0.0 { limit.max(0.0) / sqrt_j2 } else { 0.0 };
+            let r = if sqrt_j2 > 0.0 {
+                limit.max(0.0) / sqrt_j2
+            } else {
+                0.0
+            };
             out = s * r + Mat3::identity() * (i1 / 3.0);
         }
         out

@@ -49,7 +49,16 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
         let mut t = si + v.stress[j] / (rhoj * rhoj);
         if v.kind[j] != Kind::Wall || v.no_slip {
             let vij = vi - v.visc_vel[j];
-            let pi = monaghan_pi(s.alpha, s.beta, h, &vij, &xij, r, s.wave_speed, 0.5 * (rhoi + rhoj));
+            let pi = monaghan_pi(
+                s.alpha,
+                s.beta,
+                h,
+                &vij,
+                &xij,
+                r,
+                s.wave_speed,
+                0.5 * (rhoi + rhoj),
+            );
             t -= Mat3::identity() * pi;
         }
         if with_art && v.kind[j] != Kind::Wall {
