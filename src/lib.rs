@@ -1,6 +1,7 @@
 //! sphpms: weakly compressible SPH for water (and, next, elastic-plastic soil) with rigid
 //! bodies by the PMS model, wrapped in a scenario runner that measures what the seed study
 //! (PMS sinking of a resting body) needs. See README.md for the pipeline and the file formats.
+pub mod compare;
 pub mod io;
 pub mod kernels;
 pub mod math;

@@ -32,9 +32,22 @@ enum Command {
         /// Override a parameter of the file: dotted.key=value (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// PMS variant for every body of the scene (see `compare-variants`).
+        #[arg(long)]
+        variant: Option<String>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
+    CompareVariants {
+        name: String,
+        /// Output folder (default reports/<scenario>/variants/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a parameter of the file: dotted.key=value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
     },
 }
 
@@ -58,12 +71,35 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Scenario {
-            name,
-            out,
-            sets,
-            quiet,
-        } => run_scenario(&name, out, &sets, quiet),
+        Command::Scenario { name, out, sets, variant, quiet } => {
+            let mut sets = sets;
+            if let Some(v) = variant {
+                sets.push(format!("variant={v}"));
+            }
+            run_scenario(&name, out, &sets, quiet)
+        }
+        Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
+    }
+}
+
+fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCode {
+    let path = match scenario::find_scenario(name) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match sphpms::compare::compare_variants(&path, out, sets) {
+        Ok(dir) => {
+            println!("{}", std::fs::read_to_string(dir.join("variants.csv")).unwrap_or_default().trim_end());
+            println!("outputs in {}", dir.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
     }
 }
 

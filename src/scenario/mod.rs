@@ -57,8 +57,12 @@ pub fn load_str(
     let mut value: toml::Value =
         toml::from_str(text).map_err(|e| InputError::new(file, one_line_toml_error(text, &e)))?;
     for s in sets {
-        overrides::apply(&mut value, s)
-            .map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
+        // `variant=NAME` is what `--variant NAME` becomes: the variant of every body.
+        if let Some(v) = s.strip_prefix("variant=") {
+            overrides::set_variant(&mut value, v);
+            continue;
+        }
+        overrides::apply(&mut value, s).map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
     }
     let scenario: Scenario = value
         .clone()

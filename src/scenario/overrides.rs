@@ -52,3 +52,14 @@ fn parse_value(raw: &str) -> toml::Value {
         Err(_) => toml::Value::String(raw.to_string()),
     }
 }
+
+/// `--variant NAME`: sets `variant` on every body of the scene.
+pub fn set_variant(root: &mut toml::Value, name: &str) {
+    if let Some(toml::Value::Array(bodies)) = root.get_mut("bodies") {
+        for b in bodies.iter_mut() {
+            if let toml::Value::Table(t) = b {
+                t.insert("variant".into(), toml::Value::String(name.into()));
+            }
+        }
+    }
+}

@@ -1,18 +1,18 @@
-//! The time loop's engine. One step runs these stages, in order (a position-Verlet scheme with
-//! density and stress on the half step, as in SPHinXsys' dual-criteria integration; the
-//! continuity pass must see the *new* velocity, or the density-velocity acoustic oscillation is
-//! integrated by forward Euler and grows without bound):
+//! The time loop's engine. One step runs these stages, in order (symplectic Euler: kick, drift,
+//! then the density with the *new* velocity; an early version updated the density with the
+//! old velocity, which integrates the density-velocity acoustic oscillation by forward Euler
+//! and made a hydrostatic column blow up):
 //! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
-//! 2. half update: `ρ += Dρ/Dt dt/2` (and for soil `σ += dσ/dt dt/2`, returned to the yield
-//!    surface); pressure; `x += v dt/2`;
-//! 3. sort particles by cell (counting sort) and rebuild the cell list;
-//! 4. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
+//! 2. sort particles by cell (counting sort) and rebuild the cell list;
+//! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
 //!    (soil) and ghost velocity of every wall particle, gathered from the medium;
-//! 5. force pass: momentum of every medium particle; kick `v += a dt`, then `x += v dt/2`;
+//! 4. force pass: momentum of every medium and body particle; kick `v += a dt`, drift `x += v dt`
+//!    (the body particles' `x̂, v̂` of the seed's PMS);
+//! 5. rigid bodies whose variant corrects before the continuity pass (`rigid-continuity`);
 //! 6. continuity pass with the new velocities: `Dρ/Dt` (and for soil the velocity gradient and
-//!    the Drucker-Prager stress rate), then the second half update of stage 2;
-//! 7. rigid bodies (only if the scene has bodies): their particles, computed like the medium
-//!    with the body's own density, get the rigid motion of their PMS variant (`rigid`);
+//!    the Drucker-Prager stress rate); `ρ += Dρ/Dt dt`, `σ += dσ/dt dt` returned to the yield
+//!    surface; pressure;
+//! 7. the other rigid bodies: the rigid motion of their PMS variant (`rigid`), seed eqs. 9-12;
 //! 8. blow-up checks (NaN, runaway speed, a particle out of the domain).
 //!
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
@@ -144,7 +144,6 @@ impl Solver {
             b.set_motion(&mut s.scene.particles, &s.slot, v, w);
         }
         s.walls();
-        s.continuity();
         Ok(s)
     }
 
@@ -285,8 +284,8 @@ impl Solver {
         self.scene.particles.drho = drho;
     }
 
-    /// Stages 2 and 6's density (and stress) half update.
-    fn half_update(&mut self, half: Real) {
+    /// Stage 6's density (and stress) update over `dt`.
+    fn density_update(&mut self, dt: Real) {
         let p = &mut self.scene.particles;
         let (kind, drho) = (&p.kind, &p.drho);
         match self.medium {
@@ -298,11 +297,11 @@ impl Solver {
                     .enumerate()
                     .for_each(|(i, (rho, pr))| match kind[i] {
                         Kind::Medium => {
-                            *rho += drho[i] * half;
+                            *rho += drho[i] * dt;
                             *pr = w.eos.pressure(*rho);
                         }
                         Kind::Body => {
-                            *rho += drho[i] * half;
+                            *rho += drho[i] * dt;
                             *pr = body_eos[body[i] as usize].pressure(*rho);
                         }
                         Kind::Wall => {}
@@ -316,8 +315,8 @@ impl Solver {
                     &mut p.stress,
                     |i, rho, pr, sigma| {
                         if kind[i] != Kind::Wall {
-                            *rho += drho[i] * half;
-                            *sigma = s.dp.return_map(&(*sigma + dstress[i] * half));
+                            *rho += drho[i] * dt;
+                            *sigma = s.dp.return_map(&(*sigma + dstress[i] * dt));
                             *pr = -sigma.trace() / 3.0;
                         }
                     },
@@ -376,53 +375,31 @@ impl Solver {
             };
             timestep::cfl_dt(h, self.cfl, signal, self.amax).min(dt_max)
         };
-        let half = 0.5 * dt;
-        // Stage 2.
-        self.half_update(half);
-        self.drift(half);
-        // Stages 3 and 4.
+        // Stages 2 and 3.
         self.sort();
         self.walls();
-        // Stage 5.
+        // Stage 4.
         self.force_pass();
         {
             let p = &mut self.scene.particles;
             let (kind, acc) = (&p.kind, &self.acc);
-            let damping = if self.time < self.relaxation_time {
-                (-20.0 * dt / self.relaxation_time).exp()
-            } else {
-                1.0
-            };
+            let damping = if self.time < self.relaxation_time { (-20.0 * dt / self.relaxation_time).exp() } else { 1.0 };
             p.vel.iter_mut().enumerate().for_each(|(i, v)| {
                 if kind[i] != Kind::Wall {
                     *v = (*v + acc[i] * dt) * damping;
                 }
             });
         }
-        self.drift(half);
-        // Stage 6 (and 7 for the bodies whose variant corrects before the continuity pass).
+        self.drift(dt);
+        // Stages 5 to 7.
         let gravity = self.scene.gravity;
         if has_bodies {
-            self.scene.bodies.correct(
-                &mut self.scene.particles,
-                &self.slot,
-                &self.acc,
-                &gravity,
-                dt,
-                true,
-            );
+            self.scene.bodies.correct(&mut self.scene.particles, &self.slot, &self.acc, &gravity, dt, true);
         }
         self.continuity();
-        self.half_update(half);
+        self.density_update(dt);
         if has_bodies {
-            self.scene.bodies.correct(
-                &mut self.scene.particles,
-                &self.slot,
-                &self.acc,
-                &gravity,
-                dt,
-                false,
-            );
+            self.scene.bodies.correct(&mut self.scene.particles, &self.slot, &self.acc, &gravity, dt, false);
         }
         self.time += dt;
         self.steps += 1;

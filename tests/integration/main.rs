@@ -4,5 +4,6 @@ mod common;
 mod determinism;
 mod kernel;
 mod neighbors;
+mod rigid;
 mod scenarios;
 mod soil;
