@@ -23,14 +23,26 @@ pub struct VariantRow {
 }
 
 /// Runs every variant of the scenario at `path`; returns the rows (first body of the scene).
-pub fn run_all(path: &Path, sets: &[String], out: Option<&Path>) -> Result<Vec<VariantRow>, String> {
+pub fn run_all(
+    path: &Path,
+    sets: &[String],
+    out: Option<&Path>,
+) -> Result<Vec<VariantRow>, String> {
     let mut rows = Vec::new();
     for v in ALL.iter() {
         let mut s = sets.to_vec();
         s.push(format!("variant={}", v.name));
         let loaded = scenario::load(path, &s).map_err(|e| e.to_string())?;
-        let body = loaded.scenario.bodies.first().map(|b| b.name.clone()).ok_or_else(|| format!("{}: the scenario has no body", path.display()))?;
-        let opts = RunOptions { out: out.map(|d| d.join(v.name)), progress: false };
+        let body = loaded
+            .scenario
+            .bodies
+            .first()
+            .map(|b| b.name.clone())
+            .ok_or_else(|| format!("{}: the scenario has no body", path.display()))?;
+        let opts = RunOptions {
+            out: out.map(|d| d.join(v.name)),
+            progress: false,
+        };
         eprintln!("variant {} ...", v.name);
         let (summary, series, status) = match runner::run(&loaded, &opts) {
             Ok(r) => (r.summary, r.series, "completed".to_string()),
@@ -49,7 +61,13 @@ pub fn run_all(path: &Path, sets: &[String], out: Option<&Path>) -> Result<Vec<V
             }
             Err(e) => return Err(e.to_string()),
         };
-        let metric = |k: &str| summary.metrics.get(&format!("{body}_{k}")).map(|m| m.value).unwrap_or(f64::NAN);
+        let metric = |k: &str| {
+            summary
+                .metrics
+                .get(&format!("{body}_{k}"))
+                .map(|m| m.value)
+                .unwrap_or(f64::NAN)
+        };
         let t = series.column("time_s").unwrap_or_default();
         let dy = series.column(&format!("{body}_dy_m")).unwrap_or_default();
         rows.push(VariantRow {
@@ -68,7 +86,9 @@ pub fn run_all(path: &Path, sets: &[String], out: Option<&Path>) -> Result<Vec<V
 
 /// The `variants.csv` text.
 pub fn csv_text(rows: &[VariantRow]) -> String {
-    let mut s = String::from("variant,drift_rate_m_s,drift_r2,settlement_m,max_rigidity_error,wall_s,status\n");
+    let mut s = String::from(
+        "variant,drift_rate_m_s,drift_r2,settlement_m,max_rigidity_error,wall_s,status\n",
+    );
     for r in rows {
         let _ = writeln!(
             s,
@@ -86,19 +106,32 @@ pub fn csv_text(rows: &[VariantRow]) -> String {
 }
 
 /// The command: runs, writes `variants.csv` and `variants_dy.png/svg`, returns the folder.
-pub fn compare_variants(path: &Path, out: Option<PathBuf>, sets: &[String]) -> Result<PathBuf, String> {
+pub fn compare_variants(
+    path: &Path,
+    out: Option<PathBuf>,
+    sets: &[String],
+) -> Result<PathBuf, String> {
     let loaded = scenario::load(path, sets).map_err(|e| e.to_string())?;
     let dir = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name).join("variants"));
     crate::io::ensure_writable(&dir)?;
     let rows = run_all(path, sets, Some(&dir))?;
-    crate::io::atomic_write(&dir.join("variants.csv"), csv_text(&rows).as_bytes()).map_err(|e| format!("{}: {e}", dir.display()))?;
+    crate::io::atomic_write(&dir.join("variants.csv"), csv_text(&rows).as_bytes())
+        .map_err(|e| format!("{}: {e}", dir.display()))?;
     let series = rows
         .iter()
         .filter(|r| !r.dy.is_empty())
-        .map(|r| Series::line(&format!("{} ({:.2e} m/s)", r.variant, r.drift_rate), r.dy.iter().map(|&(t, y)| (t, y * 1e3)).collect()))
+        .map(|r| {
+            Series::line(
+                &format!("{} ({:.2e} m/s)", r.variant, r.drift_rate),
+                r.dy.iter().map(|&(t, y)| (t, y * 1e3)).collect(),
+            )
+        })
         .collect();
     let panel = Panel {
-        title: format!("{}: vertical displacement of the body by PMS variant", loaded.scenario.name),
+        title: format!(
+            "{}: vertical displacement of the body by PMS variant",
+            loaded.scenario.name
+        ),
         x_label: "time (s)".into(),
         y_label: "dy (mm)".into(),
         series,

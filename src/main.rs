@@ -71,7 +71,13 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Scenario { name, out, sets, variant, quiet } => {
+        Command::Scenario {
+            name,
+            out,
+            sets,
+            variant,
+            quiet,
+        } => {
             let mut sets = sets;
             if let Some(v) = variant {
                 sets.push(format!("variant={v}"));
@@ -92,7 +98,12 @@ fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCo
     };
     match sphpms::compare::compare_variants(&path, out, sets) {
         Ok(dir) => {
-            println!("{}", std::fs::read_to_string(dir.join("variants.csv")).unwrap_or_default().trim_end());
+            println!(
+                "{}",
+                std::fs::read_to_string(dir.join("variants.csv"))
+                    .unwrap_or_default()
+                    .trim_end()
+            );
             println!("outputs in {}", dir.display());
             ExitCode::SUCCESS
         }

@@ -7,6 +7,7 @@ use super::Observer;
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
 use crate::math::Real;
+use crate::particles::Kind;
 use crate::report::plot::{write_figure, Panel, Series};
 use crate::rigid::measure::BodyGauge;
 use crate::solver::Solver;
@@ -100,6 +101,16 @@ impl Observer for BodyObserver {
         let d = self.gauge.centre(p, slot, b) - b.centre0;
         let axis = self.gauge.axis(p, slot, b);
         let f = b.contact_force;
+        // Touching the medium: a medium particle inside the kernel support of a body particle.
+        let kind = &p.kind;
+        let touching = b.ids.iter().any(|&id| {
+            let mut hit = false;
+            s.cells()
+                .for_each_neighbor(slot[id as usize], &p.pos, |j, _, _| {
+                    hit |= kind[j] == Kind::Medium
+                });
+            hit
+        });
         vec![
             d.x,
             d.y,
@@ -113,6 +124,7 @@ impl Observer for BodyObserver {
             f.x,
             f.y,
             f.z,
+            if touching { 1.0 } else { 0.0 },
         ]
     }
 
@@ -162,6 +174,16 @@ impl Observer for BodyObserver {
                 "angle of the long axis from its initial direction at the end",
             ),
         );
+        let contact = series
+            .column(&self.col("medium_contact"))
+            .unwrap_or_default();
+        let first = t
+            .iter()
+            .zip(&contact)
+            .find(|(_, &c)| c > 0.5)
+            .map(|(&t, _)| t)
+            .unwrap_or(Real::NAN);
+        m.insert(key("contact_time"), Metric::new(first, "s", "first output time a medium particle is within the kernel support of the body (NaN: never)"));
         if let Some(dir) = out {
             let panel = |what: &str, label: &str| Panel {
                 title: format!("{} ({variant})", self.name),

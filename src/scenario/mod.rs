@@ -62,7 +62,8 @@ pub fn load_str(
             overrides::set_variant(&mut value, v);
             continue;
         }
-        overrides::apply(&mut value, s).map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
+        overrides::apply(&mut value, s)
+            .map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
     }
     let scenario: Scenario = value
         .clone()

@@ -263,10 +263,20 @@ impl Scenario {
                 }
             }
             let pad = t.layers as f64 * dx;
+            let faces = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
             for a in 0..3 {
-                if !d.periodic[a]
-                    && (t.min[a] - pad < d.min[a] - 1e-9 || t.max[a] + pad > d.max[a] + 1e-9)
-                {
+                let open = |f: &str| t.open.iter().any(|o| o == f);
+                let lo = if open(faces[a][0]) {
+                    t.min[a]
+                } else {
+                    t.min[a] - pad
+                };
+                let hi = if open(faces[a][1]) {
+                    t.max[a]
+                } else {
+                    t.max[a] + pad
+                };
+                if !d.periodic[a] && (lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9) {
                     return Err(format!(
                         "key `{key}` = {:?}..{:?}: the tank with its {} wall layers leaves the domain along {}",
                         t.min, t.max, t.layers, AXES[a]

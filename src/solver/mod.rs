@@ -383,7 +383,11 @@ impl Solver {
         {
             let p = &mut self.scene.particles;
             let (kind, acc) = (&p.kind, &self.acc);
-            let damping = if self.time < self.relaxation_time { (-20.0 * dt / self.relaxation_time).exp() } else { 1.0 };
+            let damping = if self.time < self.relaxation_time {
+                (-20.0 * dt / self.relaxation_time).exp()
+            } else {
+                1.0
+            };
             p.vel.iter_mut().enumerate().for_each(|(i, v)| {
                 if kind[i] != Kind::Wall {
                     *v = (*v + acc[i] * dt) * damping;
@@ -394,12 +398,26 @@ impl Solver {
         // Stages 5 to 7.
         let gravity = self.scene.gravity;
         if has_bodies {
-            self.scene.bodies.correct(&mut self.scene.particles, &self.slot, &self.acc, &gravity, dt, true);
+            self.scene.bodies.correct(
+                &mut self.scene.particles,
+                &self.slot,
+                &self.acc,
+                &gravity,
+                dt,
+                true,
+            );
         }
         self.continuity();
         self.density_update(dt);
         if has_bodies {
-            self.scene.bodies.correct(&mut self.scene.particles, &self.slot, &self.acc, &gravity, dt, false);
+            self.scene.bodies.correct(
+                &mut self.scene.particles,
+                &self.slot,
+                &self.acc,
+                &gravity,
+                dt,
+                false,
+            );
         }
         self.time += dt;
         self.steps += 1;

@@ -1,16 +1,16 @@
 //! The same scenario gives the same bytes on 1 and on 2 threads (gather-only passes, fixed
-//! neighbour order, exact max-reductions).
+//! neighbour order, exact max-reductions, body sums in particle-id order).
 use crate::common::{scenario_path, temp_dir};
 use sphpms::runner::{run, RunOptions};
 use sphpms::scenario;
 
-fn run_on(threads: usize, tag: &str) -> std::path::PathBuf {
+fn run_on(name: &str, end: &str, threads: usize) -> std::path::PathBuf {
     let sets = vec![
-        "numerics.end_time=0.004".to_string(),
+        format!("numerics.end_time={end}"),
         "numerics.output_interval=0.001".to_string(),
     ];
-    let loaded = scenario::load(&scenario_path("dam-break"), &sets).unwrap();
-    let out = temp_dir(tag);
+    let loaded = scenario::load(&scenario_path(name), &sets).unwrap();
+    let out = temp_dir(&format!("det-{name}-{threads}"));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -28,22 +28,31 @@ fn run_on(threads: usize, tag: &str) -> std::path::PathBuf {
     out
 }
 
-#[test]
-fn one_and_two_threads_write_identical_bytes() {
-    let a = run_on(1, "det-1");
-    let b = run_on(2, "det-2");
+fn compare(name: &str, end: &str) {
+    let a = run_on(name, end, 1);
+    let b = run_on(name, end, 2);
     let mut compared = 0;
     for entry in std::fs::read_dir(&a).unwrap() {
-        let name = entry.unwrap().file_name();
-        let n = name.to_string_lossy();
+        let file = entry.unwrap().file_name();
+        let n = file.to_string_lossy();
         if n.ends_with(".csv") || n.ends_with(".vtu") || n.ends_with(".pvd") {
             let (x, y) = (
-                std::fs::read(a.join(&name)).unwrap(),
-                std::fs::read(b.join(&name)).unwrap(),
+                std::fs::read(a.join(&file)).unwrap(),
+                std::fs::read(b.join(&file)).unwrap(),
             );
-            assert!(x == y, "{n} differs between 1 and 2 threads");
+            assert!(x == y, "{name}: {n} differs between 1 and 2 threads");
             compared += 1;
         }
     }
     assert!(compared >= 3);
+}
+
+#[test]
+fn water_scene_is_identical_on_one_and_two_threads() {
+    compare("dam-break", "0.004");
+}
+
+#[test]
+fn soil_scene_with_a_body_is_identical_on_one_and_two_threads() {
+    compare("resting-body", "0.01");
 }

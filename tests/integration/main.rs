@@ -1,5 +1,6 @@
 //! One integration test binary (links faster on 2 cores), one module per subject.
 mod bad_input;
+mod baselines;
 mod common;
 mod determinism;
 mod kernel;

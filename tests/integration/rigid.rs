@@ -47,7 +47,8 @@ struct Outcome {
 }
 
 fn throw(variant: &str) -> Outcome {
-    let (sc, _) = scenario::load_str(FREE_BODY, "free-body", &[format!("variant={variant}")]).unwrap();
+    let (sc, _) =
+        scenario::load_str(FREE_BODY, "free-body", &[format!("variant={variant}")]).unwrap();
     let scene = Scene::build(&sc).unwrap();
     let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
     let gauge = BodyGauge::new(&s.scene.bodies.bodies[0]);
@@ -64,14 +65,20 @@ fn throw(variant: &str) -> Outcome {
     let exact = x0 + Vec3::new(1.0, 2.0, 0.5) * t + Vec3::new(0.0, -9.81, 0.0) * (0.5 * t * t);
     let centre = gauge.centre(p, slot, b);
     // A particle off the axis: its angle about z relative to the centre.
-    let k = (0..b.r_ref.len()).max_by(|&a, &c| b.r_ref[a].x.partial_cmp(&b.r_ref[c].x).unwrap()).unwrap();
+    let k = (0..b.r_ref.len())
+        .max_by(|&a, &c| b.r_ref[a].x.partial_cmp(&b.r_ref[c].x).unwrap())
+        .unwrap();
     let r0 = b.r_ref[k];
     let r = p.pos[slot[b.ids[k] as usize]] - centre;
     let angle = r.y.atan2(r.x) - r0.y.atan2(r0.x);
-    let expected = (w * t + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    let expected = (w * t + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+        - std::f64::consts::PI;
     Outcome {
         centre_error: (centre - exact).norm(),
-        angle_error: ((angle - expected + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI).abs(),
+        angle_error: ((angle - expected + std::f64::consts::PI)
+            .rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI)
+            .abs(),
         rigidity: gauge.rigidity_error(p, slot, b),
         stretch_prediction: stretch,
         dt_max,
@@ -84,17 +91,43 @@ fn every_variant_follows_the_free_rigid_motion() {
     for v in ALL.iter() {
         let o = throw(v.name);
         let tol = 9.81 * o.time * o.dt_max;
-        assert!(o.centre_error < tol, "{}: centre off by {} m (tolerance {tol})", v.name, o.centre_error);
+        assert!(
+            o.centre_error < tol,
+            "{}: centre off by {} m (tolerance {tol})",
+            v.name,
+            o.centre_error
+        );
         match v.rotation {
             Rotation::Exact => {
-                assert!(o.rigidity < 1e-12, "{}: rigidity error {}", v.name, o.rigidity);
-                assert!(o.angle_error < 1e-9, "{}: rotation off by {} rad", v.name, o.angle_error);
+                assert!(
+                    o.rigidity < 1e-12,
+                    "{}: rigidity error {}",
+                    v.name,
+                    o.rigidity
+                );
+                assert!(
+                    o.angle_error < 1e-9,
+                    "{}: rotation off by {} rad",
+                    v.name,
+                    o.angle_error
+                );
             }
             Rotation::Linearised if !v.force_based => {
                 // The seed's linearised rotation stretches the body as predicted.
                 let ratio = o.rigidity / o.stretch_prediction;
-                assert!((0.9..1.1).contains(&ratio), "{}: stretching {} vs predicted {}", v.name, o.rigidity, o.stretch_prediction);
-                assert!(o.angle_error < 1e-3, "{}: rotation off by {} rad", v.name, o.angle_error);
+                assert!(
+                    (0.9..1.1).contains(&ratio),
+                    "{}: stretching {} vs predicted {}",
+                    v.name,
+                    o.rigidity,
+                    o.stretch_prediction
+                );
+                assert!(
+                    o.angle_error < 1e-3,
+                    "{}: rotation off by {} rad",
+                    v.name,
+                    o.angle_error
+                );
             }
             Rotation::Linearised => {}
         }
