@@ -5,6 +5,7 @@ mod common;
 mod determinism;
 mod kernel;
 mod neighbors;
+mod plots;
 mod rigid;
 mod scenarios;
 mod soil;
