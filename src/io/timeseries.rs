@@ -31,6 +31,13 @@ impl TimeSeries {
     }
 
     pub fn push(&mut self, row: Vec<f64>) -> std::io::Result<()> {
+        if row.len() != self.columns.len() {
+            return Err(std::io::Error::other(format!(
+                "timeseries row has {} values for {} columns",
+                row.len(),
+                self.columns.len()
+            )));
+        }
         if let Some(w) = &mut self.out {
             let line: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
             writeln!(w, "{}", line.join(","))?;

@@ -89,6 +89,7 @@ impl Observer for BodyObserver {
             "force_x_N",
             "force_y_N",
             "force_z_N",
+            "medium_contact",
         ]
         .iter()
         .map(|c| self.col(c))
