@@ -11,28 +11,19 @@
 //!   Wall neighbours take the Adami pressure and density of `walls_adami2012`.
 
 use super::viscosity::monaghan_pi;
-use crate::kernels::CubicSpline;
 use crate::math::{Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
+use crate::physics::Fields;
 use crate::scenario::build::WaterModel;
 use crate::scenario::schema::Diffusion;
 
 /// Read-only view of the particle fields a water pass reads.
 pub struct WaterView<'a> {
-    pub kernel: CubicSpline,
+    pub f: Fields<'a>,
     pub water: WaterModel,
-    pub gravity: Vec3,
-    pub no_slip: bool,
-    pub kind: &'a [Kind],
-    pub pos: &'a [Vec3],
-    pub vel: &'a [Vec3],
-    /// Velocity a neighbour shows in the viscous term (the ghost velocity for no-slip walls).
-    pub visc_vel: &'a [Vec3],
-    pub rho: &'a [Real],
     /// Sound speed of each particle (m/s), computed once per step.
     pub sound: &'a [Real],
-    pub mass: &'a [Real],
     pub pressure: &'a [Real],
 }
 
@@ -41,18 +32,18 @@ pub struct WaterView<'a> {
 #[inline]
 pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u32) {
     let w = &v.water;
-    let h = v.kernel.h;
-    let (vi, rhoi) = (v.vel[i], v.rho[i]);
+    let h = v.f.kernel.h;
+    let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
     let pi_term = v.pressure[i] / (rhoi * rhoi);
     let ci = v.sound[i];
     let mut acc = Vec3::zeros();
     let mut pairs = 0u32;
-    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         pairs += 1;
-        let rhoj = v.rho[j];
+        let rhoj = v.f.rho[j];
         let mut coef = pi_term + v.pressure[j] / (rhoj * rhoj);
-        if v.kind[j] != Kind::Wall || v.no_slip {
-            let vij = vi - v.visc_vel[j];
+        if v.f.kind[j] != Kind::Wall || v.f.no_slip {
+            let vij = vi - v.f.visc_vel[j];
             coef += monaghan_pi(
                 w.alpha,
                 w.beta,
@@ -64,34 +55,34 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
                 0.5 * (rhoi + rhoj),
             );
         }
-        acc -= v.kernel.grad(&xij, r) * (v.mass[j] * coef);
+        acc -= v.f.kernel.grad(&xij, r) * (v.f.mass[j] * coef);
     });
-    (acc + v.gravity, pairs)
+    (acc + v.f.gravity, pairs)
 }
 
 /// Continuity and density diffusion for medium particle `i`.
 #[inline]
 pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
     let w = &v.water;
-    let (vi, rhoi) = (v.vel[i], v.rho[i]);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && v.kind[i] == Kind::Medium;
+    let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
+    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && v.f.kind[i] == Kind::Medium;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
     let mut drho = 0.0;
     let mut diff = 0.0;
-    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
-        let grad = v.kernel.grad(&xij, r);
-        drho += v.mass[j] * (vi - v.vel[j]).dot(&grad);
-        if diffusion && v.kind[j] == Kind::Medium && r > 0.0 {
+    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
+        let grad = v.f.kernel.grad(&xij, r);
+        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&grad);
+        if diffusion && v.f.kind[j] == Kind::Medium && r > 0.0 {
             // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
             let hydro = if fourtakas {
-                -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq
+                -w.eos.rho0 * v.f.gravity.dot(&xij) * inv_c0_sq
             } else {
                 0.0
             };
-            let rhoj = v.rho[j];
-            diff += -2.0 * (rhoj - rhoi - hydro) * xij.dot(&grad) / (r * r) * v.mass[j] / rhoj;
+            let rhoj = v.f.rho[j];
+            diff += -2.0 * (rhoj - rhoi - hydro) * xij.dot(&grad) / (r * r) * v.f.mass[j] / rhoj;
         }
     });
-    drho + w.delta * v.kernel.h * w.eos.c0 * diff
+    drho + w.delta * v.f.kernel.h * w.eos.c0 * diff
 }

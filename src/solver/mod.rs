@@ -29,6 +29,7 @@ use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterVie
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
 use crate::physics::walls_adami2012::WallSums;
+use crate::physics::Fields;
 use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::schema::Slip;
 use crate::scenario::Scene;
@@ -165,11 +166,10 @@ impl Solver {
         &self.slot
     }
 
-    fn water_view(&self, w: WaterModel) -> WaterView<'_> {
+    fn fields(&self) -> Fields<'_> {
         let p = &self.scene.particles;
-        WaterView {
+        Fields {
             kernel: self.scene.kernel,
-            water: w,
             gravity: self.scene.gravity,
             no_slip: self.scene.slip == Slip::NoSlip,
             kind: &p.kind,
@@ -177,8 +177,16 @@ impl Solver {
             vel: &p.vel,
             visc_vel: &self.visc_vel,
             rho: &p.rho,
-            sound: &self.sound,
             mass: &p.mass,
+        }
+    }
+
+    fn water_view(&self, w: WaterModel) -> WaterView<'_> {
+        let p = &self.scene.particles;
+        WaterView {
+            f: self.fields(),
+            water: w,
+            sound: &self.sound,
             pressure: &p.pressure,
         }
     }
@@ -186,17 +194,9 @@ impl Solver {
     fn soil_view(&self, s: SoilModel) -> SoilView<'_> {
         let p = &self.scene.particles;
         SoilView {
-            kernel: self.scene.kernel,
+            f: self.fields(),
             soil: s,
-            gravity: self.scene.gravity,
-            no_slip: self.scene.slip == Slip::NoSlip,
             w_dx: self.scene.kernel.w(self.scene.dx),
-            kind: &p.kind,
-            pos: &p.pos,
-            vel: &p.vel,
-            visc_vel: &self.visc_vel,
-            rho: &p.rho,
-            mass: &p.mass,
             stress: &p.stress,
             art: &self.art,
         }
@@ -253,7 +253,7 @@ impl Solver {
             Medium::Water(w) => {
                 let (view, cells) = (self.water_view(w), &self.cells);
                 par_map(&mut drho, |i| {
-                    if view.kind[i] != Kind::Wall {
+                    if view.f.kind[i] != Kind::Wall {
                         water_continuity(&view, cells, i)
                     } else {
                         0.0
@@ -266,7 +266,7 @@ impl Solver {
                     let (view, cells) = (self.soil_view(s), &self.cells);
                     let mut both = vec![(0.0, Mat3::zeros()); drho.len()];
                     par_map(&mut both, |i| {
-                        if view.kind[i] != Kind::Wall {
+                        if view.f.kind[i] != Kind::Wall {
                             let (d, l) = soil_continuity(&view, cells, i);
                             (d, s.dp.stress_rate(&view.stress[i], &l))
                         } else {
@@ -450,7 +450,7 @@ impl Solver {
                 });
                 let (view, cells) = (self.water_view(w), &self.cells);
                 par_map(&mut force, |i| {
-                    if view.kind[i] != Kind::Wall {
+                    if view.f.kind[i] != Kind::Wall {
                         water_acceleration(&view, cells, i)
                     } else {
                         (Vec3::zeros(), 0)
@@ -472,7 +472,7 @@ impl Solver {
                 }
                 let (view, cells) = (self.soil_view(s), &self.cells);
                 par_map(&mut force, |i| {
-                    if view.kind[i] != Kind::Wall {
+                    if view.f.kind[i] != Kind::Wall {
                         soil_acceleration(&view, cells, i)
                     } else {
                         (Vec3::zeros(), 0)

@@ -6,27 +6,19 @@
 //!   Free-slip walls are left out of `L` (they would impose a shear); no-slip walls enter with
 //!   their ghost velocity.
 
-use crate::kernels::CubicSpline;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
 use crate::physics::viscosity::monaghan_pi;
+use crate::physics::Fields;
 use crate::scenario::build::SoilModel;
 
 /// Read-only view of the particle fields a soil pass reads.
 pub struct SoilView<'a> {
-    pub kernel: CubicSpline,
+    pub f: Fields<'a>,
     pub soil: SoilModel,
-    pub gravity: Vec3,
-    pub no_slip: bool,
     /// `W(Δd)`, the reference of the artificial stress's `f_ij`.
     pub w_dx: Real,
-    pub kind: &'a [Kind],
-    pub pos: &'a [Vec3],
-    pub vel: &'a [Vec3],
-    pub visc_vel: &'a [Vec3],
-    pub rho: &'a [Real],
-    pub mass: &'a [Real],
     pub stress: &'a [Mat3],
     /// Artificial stress `R_i` per particle; empty when switched off.
     pub art: &'a [Mat3],
@@ -36,19 +28,19 @@ pub struct SoilView<'a> {
 #[inline]
 pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32) {
     let s = &v.soil;
-    let h = v.kernel.h;
-    let (vi, rhoi) = (v.vel[i], v.rho[i]);
+    let h = v.f.kernel.h;
+    let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
     let si = v.stress[i] / (rhoi * rhoi);
     let with_art = !v.art.is_empty();
     let n_exp = s.art_exponent;
     let mut acc = Vec3::zeros();
     let mut pairs = 0u32;
-    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
+    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         pairs += 1;
-        let rhoj = v.rho[j];
+        let rhoj = v.f.rho[j];
         let mut t = si + v.stress[j] / (rhoj * rhoj);
-        if v.kind[j] != Kind::Wall || v.no_slip {
-            let vij = vi - v.visc_vel[j];
+        if v.f.kind[j] != Kind::Wall || v.f.no_slip {
+            let vij = vi - v.f.visc_vel[j];
             let pi = monaghan_pi(
                 s.alpha,
                 s.beta,
@@ -61,30 +53,30 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
             );
             t -= Mat3::identity() * pi;
         }
-        if with_art && v.kind[j] != Kind::Wall {
-            let f = (v.kernel.w(r) / v.w_dx).powf(n_exp);
+        if with_art && v.f.kind[j] != Kind::Wall {
+            let f = (v.f.kernel.w(r) / v.w_dx).powf(n_exp);
             t += (v.art[i] + v.art[j]) * f;
         }
-        acc += t * v.kernel.grad(&xij, r) * v.mass[j];
+        acc += t * v.f.kernel.grad(&xij, r) * v.f.mass[j];
     });
-    (acc + v.gravity, pairs)
+    (acc + v.f.gravity, pairs)
 }
 
 /// `(Dρ/Dt, L)` of soil particle `i` with the current velocities.
 #[inline]
 pub fn soil_continuity(v: &SoilView, cells: &CellList, i: usize) -> (Real, Mat3) {
-    let vi = v.vel[i];
+    let vi = v.f.vel[i];
     let mut drho = 0.0;
     let mut l = Mat3::zeros();
-    cells.for_each_neighbor(i, v.pos, |j, xij, r| {
-        let grad = v.kernel.grad(&xij, r);
-        drho += v.mass[j] * (vi - v.vel[j]).dot(&grad);
-        let vj = match v.kind[j] {
-            Kind::Wall if !v.no_slip => return,
-            Kind::Wall => v.visc_vel[j],
-            _ => v.vel[j],
+    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
+        let grad = v.f.kernel.grad(&xij, r);
+        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&grad);
+        let vj = match v.f.kind[j] {
+            Kind::Wall if !v.f.no_slip => return,
+            Kind::Wall => v.f.visc_vel[j],
+            _ => v.f.vel[j],
         };
-        l += (vj - vi) * grad.transpose() * (v.mass[j] / v.rho[j]);
+        l += (vj - vi) * grad.transpose() * (v.f.mass[j] / v.f.rho[j]);
     });
     (drho, l)
 }
