@@ -133,3 +133,36 @@ fn every_variant_follows_the_free_rigid_motion() {
         }
     }
 }
+
+#[test]
+fn two_bodies_in_one_scene_move_independently() {
+    let text = FREE_BODY.to_string()
+        + r#"
+[[bodies]]
+name = "c"
+center = [1.5, 0.0, 0.0]
+size = [0.2, 0.2, 0.2]
+density = 500.0
+variant = "recommended"
+velocity = [-1.0, 0.0, 0.0]
+"#;
+    let (sc, _) = scenario::load_str(&text, "two-bodies", &[]).unwrap();
+    let scene = Scene::build(&sc).unwrap();
+    let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
+    let mut dt_max = 0.0f64;
+    while s.time < 0.3 {
+        dt_max = dt_max.max(s.step(1.0).unwrap());
+    }
+    let t = s.time;
+    let g = Vec3::new(0.0, -9.81, 0.0) * (0.5 * t * t);
+    for (k, v0) in [
+        (0, Vec3::new(1.0, 2.0, 0.5)),
+        (1, Vec3::new(-1.0, 0.0, 0.0)),
+    ] {
+        let b = &s.scene.bodies.bodies[k];
+        let gauge = BodyGauge::new(b);
+        let exact = b.centre0 + v0 * t + g;
+        let err = (gauge.centre(&s.scene.particles, s.slots(), b) - exact).norm();
+        assert!(err < 9.81 * t * dt_max, "body {k}: centre off by {err} m");
+    }
+}
