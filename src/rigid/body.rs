@@ -79,10 +79,9 @@ impl RigidBody {
     pub fn set_motion(&mut self, p: &mut Particles, slot: &[usize], velocity: Vec3, omega: Vec3) {
         self.velocity = velocity;
         self.omega = omega;
-        for (k, &id) in self.ids.iter().enumerate() {
+        for &id in &self.ids {
             let s = slot[id as usize];
             p.vel[s] = velocity + omega.cross(&(p.pos[s] - self.centre));
-            let _ = k;
         }
     }
 

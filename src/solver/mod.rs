@@ -136,9 +136,7 @@ impl Solver {
         }
         if matches!(medium, Medium::Soil(_)) {
             s.scene.particles.dstress = vec![Mat3::zeros(); n];
-            let rho = &s.scene.particles.rho;
-            par_map(&mut s.sound, |_| signal);
-            let _ = rho;
+            s.sound.fill(signal);
         }
         s.sort();
         for (b, &(v, w)) in s.scene.bodies.bodies.iter_mut().zip(&s.scene.body_motion) {
@@ -202,7 +200,7 @@ impl Solver {
         }
     }
 
-    /// Stage 4: wall pressure (or stress), density and ghost velocity from the medium.
+    /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
     fn walls(&mut self) {
         let p = &mut self.scene.particles;
         self.visc_vel.clone_from(&p.vel);
@@ -344,8 +342,7 @@ impl Solver {
     /// Advances one step of at most `dt_max` seconds; returns the step taken.
     pub fn step(&mut self, dt_max: Real) -> Result<Real, BlowUp> {
         let h = self.scene.kernel.h;
-        let has_bodies = !self.scene.bodies.is_empty();
-        if has_bodies {
+        if !self.scene.bodies.is_empty() {
             self.scene
                 .bodies
                 .begin_step(&self.scene.particles, &self.slot);
@@ -396,29 +393,10 @@ impl Solver {
         }
         self.drift(dt);
         // Stages 5 to 7.
-        let gravity = self.scene.gravity;
-        if has_bodies {
-            self.scene.bodies.correct(
-                &mut self.scene.particles,
-                &self.slot,
-                &self.acc,
-                &gravity,
-                dt,
-                true,
-            );
-        }
+        self.correct_bodies(dt, true);
         self.continuity();
         self.density_update(dt);
-        if has_bodies {
-            self.scene.bodies.correct(
-                &mut self.scene.particles,
-                &self.slot,
-                &self.acc,
-                &gravity,
-                dt,
-                false,
-            );
-        }
+        self.correct_bodies(dt, false);
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -433,7 +411,24 @@ impl Solver {
         .map(|_| dt)
     }
 
-    /// Stage 5's pass: accelerations of every medium particle.
+    /// Stages 5 and 7: the rigid correction of the bodies whose variant corrects before
+    /// (`before_continuity`) or after the continuity pass.
+    fn correct_bodies(&mut self, dt: Real, before_continuity: bool) {
+        if self.scene.bodies.is_empty() {
+            return;
+        }
+        let gravity = self.scene.gravity;
+        self.scene.bodies.correct(
+            &mut self.scene.particles,
+            &self.slot,
+            &self.acc,
+            &gravity,
+            dt,
+            before_continuity,
+        );
+    }
+
+    /// Stage 4's pass: accelerations of every medium and body particle.
     fn force_pass(&mut self) {
         let mut force = std::mem::take(&mut self.force);
         match self.medium {
