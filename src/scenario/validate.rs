@@ -234,15 +234,14 @@ impl Scenario {
                 }
             }
             if !self.walls.is_empty() {
-                let inside_a_tank = self.walls.iter().any(|t| {
-                    (0..3).all(|a| {
-                        d.periodic[a]
-                            || (b.min[a] >= t.min[a] - 1e-9 && b.max[a] <= t.max[a] + 1e-9)
-                    })
-                });
+                // Inside the box spanned by the tanks (a scene may build its walls from several).
+                let lo = |a: usize| self.walls.iter().map(|t| t.min[a]).fold(f64::INFINITY, f64::min);
+                let hi = |a: usize| self.walls.iter().map(|t| t.max[a]).fold(f64::NEG_INFINITY, f64::max);
+                let inside_a_tank =
+                    (0..3).all(|a| d.periodic[a] || (b.min[a] >= lo(a) - 1e-9 && b.max[a] <= hi(a) + 1e-9));
                 if !inside_a_tank {
                     return Err(format!(
-                        "key `{key}` = {:?}..{:?}: not inside any tank of `walls`",
+                        "key `{key}` = {:?}..{:?}: not inside the tanks of `walls`",
                         b.min, b.max
                     ));
                 }
