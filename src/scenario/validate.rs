@@ -235,10 +235,21 @@ impl Scenario {
             }
             if !self.walls.is_empty() {
                 // Inside the box spanned by the tanks (a scene may build its walls from several).
-                let lo = |a: usize| self.walls.iter().map(|t| t.min[a]).fold(f64::INFINITY, f64::min);
-                let hi = |a: usize| self.walls.iter().map(|t| t.max[a]).fold(f64::NEG_INFINITY, f64::max);
-                let inside_a_tank =
-                    (0..3).all(|a| d.periodic[a] || (b.min[a] >= lo(a) - 1e-9 && b.max[a] <= hi(a) + 1e-9));
+                let lo = |a: usize| {
+                    self.walls
+                        .iter()
+                        .map(|t| t.min[a])
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let hi = |a: usize| {
+                    self.walls
+                        .iter()
+                        .map(|t| t.max[a])
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                let inside_a_tank = (0..3).all(|a| {
+                    d.periodic[a] || (b.min[a] >= lo(a) - 1e-9 && b.max[a] <= hi(a) + 1e-9)
+                });
                 if !inside_a_tank {
                     return Err(format!(
                         "key `{key}` = {:?}..{:?}: not inside the tanks of `walls`",
