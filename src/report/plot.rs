@@ -126,11 +126,15 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     if x0 > x1 {
         return ((0.0, 1.0), (0.0, 1.0));
     }
+    // A flat series (e.g. a tilt that stays exactly 0) gets a visible range: half its value,
+    // or ±1 around zero, instead of a range of 1e-12 whose tick labels all read "0.0".
     let pad = |a: f64, b: f64| {
         let d = if b > a {
             0.05 * (b - a)
+        } else if a != 0.0 {
+            0.5 * a.abs()
         } else {
-            0.5 * a.abs().max(1e-12)
+            1.0
         };
         (a - d, b + d)
     };
