@@ -42,6 +42,7 @@ pub fn run_all(
         let opts = RunOptions {
             out: out.map(|d| d.join(v.name)),
             progress: false,
+            ..Default::default()
         };
         eprintln!("variant {} ...", v.name);
         let (summary, series, status) = match runner::run(&loaded, &opts) {
@@ -113,7 +114,7 @@ pub fn compare_variants(
 ) -> Result<PathBuf, String> {
     let loaded = scenario::load(path, sets).map_err(|e| e.to_string())?;
     let dir = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name).join("variants"));
-    crate::io::ensure_writable(&dir)?;
+    crate::io::ensure_writable(&dir, 0)?;
     let rows = run_all(path, sets, Some(&dir))?;
     crate::io::atomic_write(&dir.join("variants.csv"), csv_text(&rows).as_bytes())
         .map_err(|e| format!("{}: {e}", dir.display()))?;

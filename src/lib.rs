@@ -1,4 +1,4 @@
-//! sphpms: weakly compressible SPH for water (and, next, elastic-plastic soil) with rigid
+//! sphpms: weakly compressible SPH for water and for elastic-plastic soil, with rigid
 //! bodies by the PMS model, wrapped in a scenario runner that measures what the seed study
 //! (PMS sinking of a resting body) needs. See README.md for the pipeline and the file formats.
 pub mod compare;
@@ -14,3 +14,4 @@ pub mod rigid;
 pub mod runner;
 pub mod scenario;
 pub mod solver;
+pub mod version;

@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 use sphpms::{runner, scenario};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -38,6 +40,10 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Continue the interrupted run whose checkpoint is in this folder (the outputs go
+        /// there too); give the same scenario and --set values as the first run.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
     },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
@@ -77,12 +83,14 @@ fn main() -> ExitCode {
             sets,
             variant,
             quiet,
+            resume,
         } => {
             let mut sets = sets;
             if let Some(v) = variant {
                 sets.push(format!("variant={v}"));
             }
-            run_scenario(&name, out, &sets, quiet)
+            let resuming = resume.is_some();
+            run_scenario(&name, resume.or(out), &sets, quiet, resuming)
         }
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
     }
@@ -114,7 +122,13 @@ fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCo
     }
 }
 
-fn run_scenario(name: &str, out: Option<PathBuf>, sets: &[String], quiet: bool) -> ExitCode {
+fn run_scenario(
+    name: &str,
+    out: Option<PathBuf>,
+    sets: &[String],
+    quiet: bool,
+    resume: bool,
+) -> ExitCode {
     let loaded = match scenario::find_scenario(name).and_then(|p| scenario::load(&p, sets)) {
         Ok(l) => l,
         Err(e) => {
@@ -123,9 +137,21 @@ fn run_scenario(name: &str, out: Option<PathBuf>, sets: &[String], quiet: bool) 
         }
     };
     let out = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name));
+    // Ctrl-C: finish the current step, write a checkpoint, stop; a second Ctrl-C quits now.
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
+    });
     let opts = runner::RunOptions {
         out: Some(out.clone()),
         progress: !quiet,
+        resume,
+        stop_after_steps: None,
+        interrupt: Some(interrupt),
     };
     match runner::run(&loaded, &opts) {
         Ok(r) => {
@@ -140,6 +166,7 @@ fn run_scenario(name: &str, out: Option<PathBuf>, sets: &[String], quiet: bool) 
             eprintln!("error: {e}");
             ExitCode::from(match e {
                 runner::RunError::BlowUp { .. } => 3,
+                runner::RunError::Interrupted { .. } => 130,
                 _ => 2,
             })
         }

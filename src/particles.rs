@@ -1,9 +1,10 @@
 //! Particle storage: one array per attribute (structure of arrays), reordered by cell.
 
 use crate::math::{Mat3, Real, Vec3};
+use serde::{Deserialize, Serialize};
 
 /// What a particle is. Walls are fixed dummy particles; bodies are moved by a rigid coupling.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[repr(u8)]
 pub enum Kind {
     /// A particle of a medium (water or soil), moved by the SPH equations.
@@ -15,7 +16,7 @@ pub enum Kind {
 }
 
 /// All particles of a scene. Every attribute vector has the same length.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Particles {
     /// Stable identity (index in the initial creation order): output is written in this order.
     pub id: Vec<u32>,

@@ -1,15 +1,20 @@
 //! The scenario runner: builds the scene, runs the time loop with its observers, and writes
-//! the outputs (`timeseries.csv` row by row, VTU snapshots, figures, `summary.json` last).
+//! the outputs (`timeseries.csv` row by row, VTU snapshots, figures, `summary.json` last);
+//! checkpoints on a schedule, on Ctrl-C, and resumes from them.
 
+use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::summary::{Metric, Summary, Timing};
 use crate::io::timeseries::TimeSeries;
 use crate::io::{atomic_write, ensure_writable, vtu};
-use crate::observe;
+use crate::observe::{self, energy};
+use crate::version;
 use crate::particles::Kind;
 use crate::scenario::{Loaded, Scene};
 use crate::solver::Solver;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// How a run is driven.
@@ -19,6 +24,13 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Continue from the checkpoint in `out` instead of starting at t = 0.
+    pub resume: bool,
+    /// Stop as Ctrl-C does (checkpoint, then [`RunError::Interrupted`]) once this many steps
+    /// are done: lets a test interrupt a run at a step it picks.
+    pub stop_after_steps: Option<u64>,
+    /// Raised by Ctrl-C: the run stops at the end of the current step.
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// What a finished run gives back.
@@ -27,7 +39,8 @@ pub struct RunResult {
     pub series: TimeSeries,
 }
 
-/// Errors that end a run: bad input before it starts, I/O, or a blow-up (outputs kept).
+/// Errors that end a run: bad input before it starts, I/O, a blow-up (outputs kept), or an
+/// interruption (checkpoint written).
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error("{0}")]
@@ -40,20 +53,52 @@ pub enum RunError {
         message: String,
         out: String,
     },
+    #[error("interrupted at t = {time:.6} s (step {steps}); checkpoint written to {out}; continue with --resume {out}")]
+    Interrupted { time: f64, steps: u64, out: String },
 }
 
-/// Runs a loaded scenario to its end time.
+/// Where the run loop is: what a checkpoint stores besides the solver.
+struct Schedule {
+    next_output: f64,
+    next_snapshot: f64,
+    snapshots: Vec<(f64, String)>,
+    /// Wall time spent before this process took over (a resumed run), s.
+    wall_before: f64,
+}
+
+/// Bytes a run is expected to write: its snapshots (about 200 B per particle as VTU text) and
+/// two checkpoints' worth (one being written while the other exists).
+fn bytes_needed(particles: usize, n: &crate::scenario::schema::Numerics) -> u64 {
+    let snapshots = if n.snapshot_interval > 0.0 {
+        (n.end_time / n.snapshot_interval).ceil() + 2.0
+    } else {
+        2.0
+    };
+    let per = std::mem::size_of::<crate::math::Mat3>() * 2 + 160;
+    (particles as f64 * (200.0 * snapshots + 2.0 * per as f64)) as u64
+}
+
+/// Runs a loaded scenario to its end time (or, with `opts.resume`, from its checkpoint).
 pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let file = loaded.path.display().to_string();
     let sc = &loaded.scenario;
     let scene = Scene::build(sc).map_err(|m| RunError::Input(format!("{file}: {m}")))?;
-    let mut observers = observe::build(sc, &scene);
+    let observers = observe::build(sc, &scene);
     let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
         .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     solver.relaxation_time = sc.numerics.relaxation_time;
     let out = opts.out.as_deref();
+    let params_hash = version::parameters_hash(&loaded.resolved);
+    let checkpoint = match (out, opts.resume) {
+        (Some(dir), true) => Some(
+            Checkpoint::read(dir, &sc.name, &params_hash).map_err(RunError::Input)?,
+        ),
+        (None, true) => return Err(RunError::Input("--resume needs an output folder".into())),
+        _ => None,
+    };
     if let Some(dir) = out {
-        ensure_writable(dir).map_err(RunError::Io)?;
+        ensure_writable(dir, bytes_needed(solver.scene.particles.len(), &sc.numerics))
+            .map_err(RunError::Io)?;
     }
     let io = |e: std::io::Error| {
         RunError::Io(format!(
@@ -67,54 +112,102 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         "dt_s".into(),
         "kinetic_energy_J".into(),
         "max_speed_m_s".into(),
+        "energy_J".into(),
     ];
     for o in &observers {
         columns.extend(o.columns());
     }
-    let mut series = TimeSeries::create(out.map(|d| d.join("timeseries.csv")).as_deref(), columns)
-        .map_err(io)?;
-    let mut snapshots: Vec<(f64, String)> = Vec::new();
+    let csv_path = out.map(|d| d.join("timeseries.csv"));
     let n = &sc.numerics;
-
-    solver.sort();
-    record(&mut series, &solver, &mut observers).map_err(io)?;
-    if let Some(dir) = out {
-        vtu::write_snapshot(dir, &solver.scene.particles, 0.0, &mut snapshots).map_err(io)?;
-    }
-    let bar = progress_bar(opts.progress, n.end_time);
-    let start = Instant::now();
-    let mut next_output = n.output_interval;
-    let mut next_snapshot = if n.snapshot_interval > 0.0 {
-        n.snapshot_interval
-    } else {
-        f64::INFINITY
+    let (mut series, mut plan) = match checkpoint {
+        Some(ck) => {
+            solver
+                .restore(&ck.solver, ck.particles, &ck.bodies)
+                .map_err(|m| RunError::Input(format!("{}: {m}", file)))?;
+            let series = TimeSeries::create(csv_path.as_deref(), columns, ck.rows).map_err(io)?;
+            let plan = Schedule {
+                next_output: ck.next_output,
+                next_snapshot: ck.next_snapshot,
+                snapshots: ck.snapshots,
+                wall_before: ck.wall_s,
+            };
+            (series, plan)
+        }
+        None => {
+            let mut series =
+                TimeSeries::create(csv_path.as_deref(), columns, Vec::new()).map_err(io)?;
+            let mut plan = Schedule {
+                next_output: n.output_interval,
+                next_snapshot: if n.snapshot_interval > 0.0 {
+                    n.snapshot_interval
+                } else {
+                    f64::INFINITY
+                },
+                snapshots: Vec::new(),
+                wall_before: 0.0,
+            };
+            solver.sort();
+            record(&mut series, &solver, &observers).map_err(io)?;
+            if let Some(dir) = out {
+                vtu::write_snapshot(dir, &solver.scene.particles, 0.0, &mut plan.snapshots)
+                    .map_err(io)?;
+            }
+            (series, plan)
+        }
     };
+    let bar = progress_bar(opts.progress, n.end_time);
+    bar.set_position((solver.time / n.end_time * 1000.0) as u64);
+    let start = Instant::now();
+    let mut last_checkpoint = Instant::now();
     let eps = 1e-9 * n.end_time;
     let mut outcome = Ok(());
     while solver.time < n.end_time - eps {
-        let dt_max = (next_output.min(n.end_time) - solver.time).max(eps);
+        let dt_max = (plan.next_output.min(n.end_time) - solver.time).max(eps);
         if let Err(b) = solver.step(dt_max) {
             outcome = Err(b);
             break;
         }
-        if solver.time >= next_output - eps || solver.time >= n.end_time - eps {
-            record(&mut series, &solver, &mut observers).map_err(io)?;
-            next_output += n.output_interval;
+        if solver.time >= plan.next_output - eps || solver.time >= n.end_time - eps {
+            record(&mut series, &solver, &observers).map_err(io)?;
+            plan.next_output += n.output_interval;
             bar.set_position((solver.time / n.end_time * 1000.0) as u64);
         }
-        if solver.time >= next_snapshot - eps {
+        if solver.time >= plan.next_snapshot - eps {
             if let Some(dir) = out {
-                vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots)
+                vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut plan.snapshots)
                     .map_err(io)?;
             }
-            next_snapshot += n.snapshot_interval;
+            plan.next_snapshot += n.snapshot_interval;
+        }
+        let Some(dir) = out else { continue };
+        let stop = opts.stop_after_steps.is_some_and(|k| solver.steps >= k)
+            || opts.interrupt.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
+        let due = (n.checkpoint_steps > 0 && solver.steps % n.checkpoint_steps == 0)
+            || (n.checkpoint_minutes > 0.0
+                && last_checkpoint.elapsed().as_secs_f64() >= 60.0 * n.checkpoint_minutes);
+        if stop || due {
+            let wall = plan.wall_before + start.elapsed().as_secs_f64();
+            write_checkpoint(dir, loaded, &params_hash, &solver, &series, &plan, wall)
+                .map_err(io)?;
+            last_checkpoint = Instant::now();
+        }
+        if stop {
+            bar.finish_and_clear();
+            let wall = plan.wall_before + start.elapsed().as_secs_f64();
+            let status = format!("interrupted at step {}; resume with --resume", solver.steps);
+            write_summary(dir, &summarize(loaded, &solver, BTreeMap::new(), status, wall))?;
+            return Err(RunError::Interrupted {
+                time: solver.time,
+                steps: solver.steps,
+                out: dir.display().to_string(),
+            });
         }
     }
     bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
+    let wall = plan.wall_before + start.elapsed().as_secs_f64();
     if let Some(dir) = out {
-        if snapshots.last().is_none_or(|s| s.0 < solver.time) {
-            vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut snapshots)
+        if plan.snapshots.last().is_none_or(|s| s.0 < solver.time) {
+            vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut plan.snapshots)
                 .map_err(io)?;
         }
     }
@@ -129,15 +222,18 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
         Err(b) => format!("stopped: {b}"),
     };
+    metrics.extend(energy_metrics(&series, &solver));
     metrics.insert(
         "particles_medium".into(),
         Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"),
     );
     let summary = summarize(loaded, &solver, metrics, status, wall);
     if let Some(dir) = out {
-        let json =
-            serde_json::to_string_pretty(&summary).map_err(|e| RunError::Io(e.to_string()))?;
-        atomic_write(&dir.join("summary.json"), json.as_bytes()).map_err(io)?;
+        write_summary(dir, &summary)?;
+        if outcome.is_ok() {
+            // The run is complete: nothing is left to resume.
+            let _ = std::fs::remove_file(dir.join(checkpoint::FILE));
+        }
     }
     match outcome {
         Ok(()) => Ok(RunResult { summary, series }),
@@ -149,6 +245,66 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
                 .unwrap_or_else(|| "(nowhere)".into()),
         }),
     }
+}
+
+fn write_summary(dir: &Path, summary: &Summary) -> Result<(), RunError> {
+    let json = serde_json::to_string_pretty(summary).map_err(|e| RunError::Io(e.to_string()))?;
+    atomic_write(&dir.join("summary.json"), json.as_bytes())
+        .map_err(|e| RunError::Io(format!("{}: {e}", dir.display())))
+}
+
+fn write_checkpoint(
+    dir: &Path,
+    loaded: &Loaded,
+    params_hash: &str,
+    solver: &Solver,
+    series: &TimeSeries,
+    plan: &Schedule,
+    wall_s: f64,
+) -> std::io::Result<()> {
+    Checkpoint {
+        magic: Checkpoint::magic(),
+        code_version: version::code_version(),
+        scenario: loaded.scenario.name.clone(),
+        parameters_hash: params_hash.to_string(),
+        solver: solver.state(),
+        particles: solver.scene.particles.clone(),
+        bodies: solver.scene.bodies.bodies.iter().map(|b| b.state()).collect(),
+        rows: series.rows.clone(),
+        snapshots: plan.snapshots.clone(),
+        next_output: plan.next_output,
+        next_snapshot: plan.next_snapshot,
+        wall_s,
+    }
+    .write(dir)
+}
+
+/// The energy change over the run and its largest rise, relative to the scene's energy scale.
+fn energy_metrics(series: &TimeSeries, solver: &Solver) -> BTreeMap<String, Metric> {
+    let e = series.column("energy_J").unwrap_or_default();
+    let mut m = BTreeMap::new();
+    let (Some(&e0), Some(&e1)) = (e.first(), e.last()) else {
+        return m;
+    };
+    let scale = energy::energy_scale(solver, e0);
+    let rise = e.iter().fold(0.0f64, |a, &v| a.max(v - e0));
+    m.insert(
+        "energy_change".into(),
+        Metric::new(
+            (e1 - e0) / scale,
+            "-",
+            "change of mechanical energy (kinetic + gravitational + elastic) over the run, over moving mass x |g| x height (negative: dissipated)",
+        ),
+    );
+    m.insert(
+        "energy_rise_max".into(),
+        Metric::new(
+            rise / scale,
+            "-",
+            "largest rise of mechanical energy above its initial value, same scale (a closed scene only dissipates: a rise is numerical)",
+        ),
+    );
+    m
 }
 
 fn count(s: &Solver, kind: Kind) -> usize {
@@ -163,7 +319,7 @@ fn count(s: &Solver, kind: Kind) -> usize {
 fn record(
     series: &mut TimeSeries,
     s: &Solver,
-    observers: &mut [Box<dyn observe::Observer>],
+    observers: &[Box<dyn observe::Observer>],
 ) -> std::io::Result<()> {
     let p = &s.scene.particles;
     let (mut ke, mut vmax) = (0.0, 0.0f64);
@@ -173,8 +329,8 @@ fn record(
             vmax = vmax.max(p.vel[i].norm());
         }
     }
-    let mut row = vec![s.time, s.last_dt, ke, vmax];
-    for o in observers.iter_mut() {
+    let mut row = vec![s.time, s.last_dt, ke, vmax, energy::mechanical_energy(s)];
+    for o in observers.iter() {
         row.extend(o.record(s));
     }
     series.push(row)
@@ -207,7 +363,7 @@ fn summarize(
     Summary {
         scenario: loaded.scenario.name.clone(),
         description: loaded.scenario.description.clone(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
+        version: version::code_version(),
         status,
         parameters: serde_json::to_value(&loaded.resolved).unwrap_or(serde_json::Value::Null),
         metrics,

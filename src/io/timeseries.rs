@@ -1,36 +1,46 @@
-//! `timeseries.csv`: one row per output step, flushed as it is written.
+//! `timeseries.csv`: one row per output step. The whole file is rewritten atomically at every
+//! row (it is small: a few hundred rows), so that after a crash it is complete up to its last
+//! row and never ends in half a line.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// The rows recorded so far (kept in memory for the metrics) and the open file.
+/// The rows recorded so far (kept in memory for the metrics) and the file they go to.
 pub struct TimeSeries {
     pub columns: Vec<String>,
     pub rows: Vec<Vec<f64>>,
-    out: Option<BufWriter<File>>,
+    out: Option<(PathBuf, String)>,
+}
+
+fn line(row: &[f64]) -> String {
+    let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+    cells.join(",") + "\n"
 }
 
 impl TimeSeries {
-    /// A series written to `path` (or only kept in memory if `path` is `None`).
-    pub fn create(path: Option<&Path>, columns: Vec<String>) -> std::io::Result<Self> {
-        let out = match path {
-            Some(p) => {
-                let mut w = BufWriter::new(File::create(p)?);
-                writeln!(w, "{}", columns.join(","))?;
-                w.flush()?;
-                Some(w)
-            }
-            None => None,
-        };
-        Ok(Self {
+    /// A series written to `path` (or only kept in memory if `path` is `None`), starting with
+    /// `rows` (those of a checkpoint when a run resumes, else none).
+    pub fn create(
+        path: Option<&Path>,
+        columns: Vec<String>,
+        rows: Vec<Vec<f64>>,
+    ) -> std::io::Result<Self> {
+        let mut s = Self {
+            out: path.map(|p| (p.to_path_buf(), columns.join(",") + "\n")),
             columns,
             rows: Vec::new(),
-            out,
-        })
+        };
+        for r in rows {
+            s.check(&r)?;
+            if let Some((_, text)) = &mut s.out {
+                text.push_str(&line(&r));
+            }
+            s.rows.push(r);
+        }
+        s.flush()?;
+        Ok(s)
     }
 
-    pub fn push(&mut self, row: Vec<f64>) -> std::io::Result<()> {
+    fn check(&self, row: &[f64]) -> std::io::Result<()> {
         if row.len() != self.columns.len() {
             return Err(std::io::Error::other(format!(
                 "timeseries row has {} values for {} columns",
@@ -38,13 +48,23 @@ impl TimeSeries {
                 self.columns.len()
             )));
         }
-        if let Some(w) = &mut self.out {
-            let line: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
-            writeln!(w, "{}", line.join(","))?;
-            w.flush()?;
+        Ok(())
+    }
+
+    fn flush(&self) -> std::io::Result<()> {
+        match &self.out {
+            Some((path, text)) => super::atomic_write(path, text.as_bytes()),
+            None => Ok(()),
+        }
+    }
+
+    pub fn push(&mut self, row: Vec<f64>) -> std::io::Result<()> {
+        self.check(&row)?;
+        if let Some((_, text)) = &mut self.out {
+            text.push_str(&line(&row));
         }
         self.rows.push(row);
-        Ok(())
+        self.flush()
     }
 
     /// The values of one column, or `None` if there is no such column.

@@ -96,7 +96,7 @@ impl Observer for BodyObserver {
         .collect()
     }
 
-    fn record(&mut self, s: &Solver) -> Vec<f64> {
+    fn record(&self, s: &Solver) -> Vec<f64> {
         let b = &s.scene.bodies.bodies[self.index];
         let (p, slot) = (&s.scene.particles, s.slots());
         let d = self.gauge.centre(p, slot, b) - b.centre0;

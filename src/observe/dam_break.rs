@@ -69,7 +69,7 @@ impl Observer for DamBreak {
             .collect()
     }
 
-    fn record(&mut self, s: &Solver) -> Vec<f64> {
+    fn record(&self, s: &Solver) -> Vec<f64> {
         let (front, residual) = self.front_and_residual(s);
         let t = s.time;
         vec![

@@ -75,7 +75,7 @@ impl Observer for HydrostaticPressure {
         vec!["pressure_l2_error".into(), "pressure_gradient_error".into()]
     }
 
-    fn record(&mut self, s: &Solver) -> Vec<f64> {
+    fn record(&self, s: &Solver) -> Vec<f64> {
         let (a, b) = self.errors(&self.samples(s));
         vec![a, b]
     }

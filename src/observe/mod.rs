@@ -2,6 +2,7 @@
 //! every output step and, at the end, turns them into metrics and figures.
 pub mod body;
 pub mod dam_break;
+pub mod energy;
 pub mod geometry;
 pub mod hydrostatic;
 pub mod reference;
@@ -20,8 +21,9 @@ use std::path::Path;
 pub trait Observer {
     /// Column names (with units) this observer adds to `timeseries.csv`.
     fn columns(&self) -> Vec<String>;
-    /// The values of those columns now.
-    fn record(&mut self, solver: &Solver) -> Vec<f64>;
+    /// The values of those columns now: a function of the solver's state only (observers keep
+    /// no state between rows, so a resumed run needs nothing from them).
+    fn record(&self, solver: &Solver) -> Vec<f64>;
     /// Metrics from the whole series (and the final state); figures go to `out` if given.
     fn finish(
         &self,

@@ -47,7 +47,7 @@ impl Observer for SoilCollapse {
         vec!["front_m".into(), "front_travel_m".into()]
     }
 
-    fn record(&mut self, s: &Solver) -> Vec<f64> {
+    fn record(&self, s: &Solver) -> Vec<f64> {
         let f = geometry::front(&s.scene.particles, self.material, self.back, self.dx);
         vec![f, f - (self.face - self.back)]
     }

@@ -99,7 +99,7 @@ impl Observer for SoilColumn {
         ]
     }
 
-    fn record(&mut self, s: &Solver) -> Vec<f64> {
+    fn record(&self, s: &Solver) -> Vec<f64> {
         let (a, b) = self.errors(&self.samples(s));
         vec![a, b, self.settlement(s)]
     }

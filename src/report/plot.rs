@@ -1,6 +1,7 @@
 //! One plotting helper for every figure: side-by-side panels of lines and markers, written as
 //! PNG and SVG. The font is DejaVu Sans, embedded from `assets/`.
 
+use image::ImageEncoder;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -97,17 +98,30 @@ fn register_font() {
     });
 }
 
-/// Writes `<stem>.png` and `<stem>.svg` with the panels side by side.
+/// Writes `<stem>.png` and `<stem>.svg` with the panels side by side, each atomically.
 pub fn write_figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
     register_font();
-    let size = (640 * panels.len().max(1) as u32, 480);
+    let (w, h) = (640 * panels.len().max(1) as u32, 480);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels)
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    draw(
+        BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
+        panels,
+    )
+    .map_err(|e| format!("{}: {e}", png.display()))?;
+    let mut encoded = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut encoded)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
         .map_err(|e| format!("{}: {e}", png.display()))?;
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels)
-        .map_err(|e| format!("{}: {e}", svg.display()))?;
-    Ok(())
+    crate::io::atomic_write(&png, &encoded).map_err(|e| format!("{}: {e}", png.display()))?;
+    let mut text = String::new();
+    draw(
+        SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
+        panels,
+    )
+    .map_err(|e| format!("{}: {e}", svg.display()))?;
+    crate::io::atomic_write(&svg, text.as_bytes()).map_err(|e| format!("{}: {e}", svg.display()))
 }
 
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {

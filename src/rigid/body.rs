@@ -5,6 +5,18 @@ use super::variants::{Centre, Rotation, Variant};
 use crate::math::{Mat3, Real, Vec3};
 use crate::particles::Particles;
 use nalgebra::UnitQuaternion;
+use serde::{Deserialize, Serialize};
+
+/// What of a body changes during a run (everything else follows from the scene): the state a
+/// checkpoint stores.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BodyState {
+    pub centre: Vec3,
+    pub velocity: Vec3,
+    pub omega: Vec3,
+    pub orientation: UnitQuaternion<Real>,
+    pub contact_force: Vec3,
+}
 
 /// A rigid body: its particles (by id), reference shape and rigid state.
 #[derive(Clone, Debug)]
@@ -73,6 +85,24 @@ impl RigidBody {
             centre0: centre,
             contact_force: Vec3::zeros(),
         }
+    }
+
+    pub fn state(&self) -> BodyState {
+        BodyState {
+            centre: self.centre,
+            velocity: self.velocity,
+            omega: self.omega,
+            orientation: self.orientation,
+            contact_force: self.contact_force,
+        }
+    }
+
+    pub fn restore(&mut self, s: &BodyState) {
+        self.centre = s.centre;
+        self.velocity = s.velocity;
+        self.omega = s.omega;
+        self.orientation = s.orientation;
+        self.contact_force = s.contact_force;
     }
 
     /// Sets a rigid initial motion on the body's particles.

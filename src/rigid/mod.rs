@@ -11,7 +11,7 @@ pub mod measure;
 pub mod quaternion;
 pub mod variants;
 
-pub use body::RigidBody;
+pub use body::{BodyState, RigidBody};
 pub use variants::Variant;
 
 use crate::math::{Real, Vec3};

@@ -60,6 +60,16 @@ pub struct Numerics {
     /// A particle faster than this stops the run as blown up (m/s); default: the sound speed.
     #[serde(default)]
     pub max_speed: Option<f64>,
+    /// Write a checkpoint every this many steps (-); 0 (default): only by wall time.
+    #[serde(default)]
+    pub checkpoint_steps: u64,
+    /// Write a checkpoint every this many minutes of wall time (min); 0: never by time.
+    #[serde(default = "default_checkpoint_minutes")]
+    pub checkpoint_minutes: f64,
+}
+
+fn default_checkpoint_minutes() -> f64 {
+    10.0
 }
 
 fn default_h_factor() -> f64 {

@@ -64,6 +64,7 @@ impl Scenario {
         positive("numerics.output_interval", n.output_interval)?;
         non_negative("numerics.snapshot_interval", n.snapshot_interval)?;
         non_negative("numerics.relaxation_time", n.relaxation_time)?;
+        non_negative("numerics.checkpoint_minutes", n.checkpoint_minutes)?;
         if let Some(v) = n.max_speed {
             positive("numerics.max_speed", v)?;
         }

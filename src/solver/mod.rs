@@ -43,6 +43,17 @@ pub enum Medium {
     Soil(SoilModel),
 }
 
+/// What of a solver changes from step to step, besides the particles and the bodies (the
+/// scratch arrays are recomputed by every step before they are read).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct SolverState {
+    pub time: Real,
+    pub steps: u64,
+    pub interactions: u64,
+    pub last_dt: Real,
+    pub amax: Real,
+}
+
 /// A scene in motion.
 pub struct Solver {
     pub scene: Scene,
@@ -144,6 +155,55 @@ impl Solver {
         }
         s.walls();
         Ok(s)
+    }
+
+    pub fn state(&self) -> SolverState {
+        SolverState {
+            time: self.time,
+            steps: self.steps,
+            interactions: self.interactions,
+            last_dt: self.last_dt,
+            amax: self.amax,
+        }
+    }
+
+    /// Puts back a state taken by [`Solver::state`] with its particles and bodies, so that the
+    /// next step is bit for bit the step an uninterrupted run would take. The particles keep the
+    /// order they were saved in (the next step sorts them as it always does).
+    pub fn restore(
+        &mut self,
+        state: &SolverState,
+        particles: crate::particles::Particles,
+        bodies: &[crate::rigid::BodyState],
+    ) -> Result<(), String> {
+        let p = &self.scene.particles;
+        if particles.len() != p.len() || particles.stress.len() != p.stress.len() {
+            return Err(format!(
+                "the checkpoint holds {} particles, the scene {}",
+                particles.len(),
+                p.len()
+            ));
+        }
+        if bodies.len() != self.scene.bodies.bodies.len() {
+            return Err(format!(
+                "the checkpoint holds {} bodies, the scene {}",
+                bodies.len(),
+                self.scene.bodies.bodies.len()
+            ));
+        }
+        self.scene.particles = particles;
+        for (b, s) in self.scene.bodies.bodies.iter_mut().zip(bodies) {
+            b.restore(s);
+        }
+        self.time = state.time;
+        self.steps = state.steps;
+        self.interactions = state.interactions;
+        self.last_dt = state.last_dt;
+        self.amax = state.amax;
+        if !self.scene.bodies.is_empty() {
+            self.slot = self.scene.particles.slots_by_id();
+        }
+        Ok(())
     }
 
     pub fn cells(&self) -> &CellList {

@@ -21,6 +21,7 @@ fn run_on(name: &str, end: &str, threads: usize) -> std::path::PathBuf {
             &RunOptions {
                 out: Some(out.clone()),
                 progress: false,
+                ..Default::default()
             },
         )
     })

@@ -7,5 +7,6 @@ mod kernel;
 mod neighbors;
 mod plots;
 mod rigid;
+mod robustness;
 mod scenarios;
 mod soil;

@@ -17,6 +17,7 @@ fn short(name: &str, extra: &[&str]) -> sphpms::runner::RunResult {
         &RunOptions {
             out: Some(out.clone()),
             progress: false,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -1,0 +1,35 @@
+//! Embeds a fingerprint of the source code (FNV-1a over every file under `src/`, `Cargo.toml`
+//! and `Cargo.lock`), so that checkpoints and saved runs from other code are recognised.
+
+use std::path::{Path, PathBuf};
+
+fn files(dir: &Path, out: &mut Vec<PathBuf>) {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                files(&p, out);
+            } else {
+                out.push(p);
+            }
+        }
+    }
+}
+
+fn main() {
+    let mut all = vec![PathBuf::from("Cargo.toml"), PathBuf::from("Cargo.lock")];
+    files(Path::new("src"), &mut all);
+    all.sort();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in &all {
+        let bytes = std::fs::read(p).unwrap_or_default();
+        for b in p.to_string_lossy().bytes().chain(bytes) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    println!("cargo:rustc-env=SPHPMS_CODE_HASH={h:016x}");
+    println!("cargo:rerun-if-changed=src");
+    println!("cargo:rerun-if-changed=Cargo.toml");
+    println!("cargo:rerun-if-changed=Cargo.lock");
+}
