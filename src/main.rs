@@ -3,9 +3,9 @@
 use clap::{Parser, Subcommand};
 use sphpms::{runner, scenario};
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::process::ExitCode;
 
 #[derive(Parser)]
 #[command(

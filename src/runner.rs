@@ -7,10 +7,10 @@ use crate::io::summary::{Metric, Summary, Timing};
 use crate::io::timeseries::TimeSeries;
 use crate::io::{atomic_write, ensure_writable, vtu};
 use crate::observe::{self, energy};
-use crate::version;
 use crate::particles::Kind;
 use crate::scenario::{Loaded, Scene};
 use crate::solver::Solver;
+use crate::version;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -90,15 +90,18 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let out = opts.out.as_deref();
     let params_hash = version::parameters_hash(&loaded.resolved);
     let checkpoint = match (out, opts.resume) {
-        (Some(dir), true) => Some(
-            Checkpoint::read(dir, &sc.name, &params_hash).map_err(RunError::Input)?,
-        ),
+        (Some(dir), true) => {
+            Some(Checkpoint::read(dir, &sc.name, &params_hash).map_err(RunError::Input)?)
+        }
         (None, true) => return Err(RunError::Input("--resume needs an output folder".into())),
         _ => None,
     };
     if let Some(dir) = out {
-        ensure_writable(dir, bytes_needed(solver.scene.particles.len(), &sc.numerics))
-            .map_err(RunError::Io)?;
+        ensure_writable(
+            dir,
+            bytes_needed(solver.scene.particles.len(), &sc.numerics),
+        )
+        .map_err(RunError::Io)?;
     }
     let io = |e: std::io::Error| {
         RunError::Io(format!(
@@ -174,14 +177,22 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
         if solver.time >= plan.next_snapshot - eps {
             if let Some(dir) = out {
-                vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut plan.snapshots)
-                    .map_err(io)?;
+                vtu::write_snapshot(
+                    dir,
+                    &solver.scene.particles,
+                    solver.time,
+                    &mut plan.snapshots,
+                )
+                .map_err(io)?;
             }
             plan.next_snapshot += n.snapshot_interval;
         }
         let Some(dir) = out else { continue };
         let stop = opts.stop_after_steps.is_some_and(|k| solver.steps >= k)
-            || opts.interrupt.as_ref().is_some_and(|f| f.load(Ordering::SeqCst));
+            || opts
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::SeqCst));
         let due = (n.checkpoint_steps > 0 && solver.steps % n.checkpoint_steps == 0)
             || (n.checkpoint_minutes > 0.0
                 && last_checkpoint.elapsed().as_secs_f64() >= 60.0 * n.checkpoint_minutes);
@@ -195,7 +206,10 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
             bar.finish_and_clear();
             let wall = plan.wall_before + start.elapsed().as_secs_f64();
             let status = format!("interrupted at step {}; resume with --resume", solver.steps);
-            write_summary(dir, &summarize(loaded, &solver, BTreeMap::new(), status, wall))?;
+            write_summary(
+                dir,
+                &summarize(loaded, &solver, BTreeMap::new(), status, wall),
+            )?;
             return Err(RunError::Interrupted {
                 time: solver.time,
                 steps: solver.steps,
@@ -207,8 +221,13 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let wall = plan.wall_before + start.elapsed().as_secs_f64();
     if let Some(dir) = out {
         if plan.snapshots.last().is_none_or(|s| s.0 < solver.time) {
-            vtu::write_snapshot(dir, &solver.scene.particles, solver.time, &mut plan.snapshots)
-                .map_err(io)?;
+            vtu::write_snapshot(
+                dir,
+                &solver.scene.particles,
+                solver.time,
+                &mut plan.snapshots,
+            )
+            .map_err(io)?;
         }
     }
 
@@ -269,7 +288,13 @@ fn write_checkpoint(
         parameters_hash: params_hash.to_string(),
         solver: solver.state(),
         particles: solver.scene.particles.clone(),
-        bodies: solver.scene.bodies.bodies.iter().map(|b| b.state()).collect(),
+        bodies: solver
+            .scene
+            .bodies
+            .bodies
+            .iter()
+            .map(|b| b.state())
+            .collect(),
         rows: series.rows.clone(),
         snapshots: plan.snapshots.clone(),
         next_output: plan.next_output,

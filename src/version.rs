@@ -3,11 +3,7 @@
 
 /// The crate version and the source fingerprint, e.g. `0.1.0+3f2a...`.
 pub fn code_version() -> String {
-    format!(
-        "{}+{}",
-        env!("CARGO_PKG_VERSION"),
-        env!("SPHPMS_CODE_HASH")
-    )
+    format!("{}+{}", env!("CARGO_PKG_VERSION"), env!("SPHPMS_CODE_HASH"))
 }
 
 /// FNV-1a, 64 bit: a stable hash (the same on every machine and Rust version).

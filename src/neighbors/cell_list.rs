@@ -5,6 +5,9 @@
 
 use crate::math::{Real, Vec3};
 
+/// Most cells a grid may have (4 bytes each).
+pub const MAX_CELLS: usize = 1 << 26;
+
 /// The simulation box; periodic axes wrap, the others end the run if a particle leaves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
@@ -101,7 +104,7 @@ impl CellList {
         let ncell = dims[0]
             .checked_mul(dims[1])
             .and_then(|v| v.checked_mul(dims[2]))
-            .filter(|&v| v < 1 << 31)
+            .filter(|&v| v <= MAX_CELLS)
             .ok_or_else(|| format!("domain has too many cells ({dims:?}); enlarge the spacing or shrink the domain"))?;
         Ok(Self {
             domain,

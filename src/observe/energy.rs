@@ -14,8 +14,9 @@ use crate::solver::{Medium, Solver};
 /// `e = ∫_{ρ0}^{ρ} p/ρ'² dρ' = B [((ρ/ρ0)^{γ-1} - 1) / ((γ-1) ρ0) + 1/ρ - 1/ρ0]`.
 pub fn water_internal_energy(eos: &Tait, rho: Real) -> Real {
     let g = eos.gamma;
-    eos.b() * (((rho / eos.rho0).powf(g - 1.0) - 1.0) / ((g - 1.0) * eos.rho0) + 1.0 / rho
-        - 1.0 / eos.rho0)
+    eos.b()
+        * (((rho / eos.rho0).powf(g - 1.0) - 1.0) / ((g - 1.0) * eos.rho0) + 1.0 / rho
+            - 1.0 / eos.rho0)
 }
 
 /// Elastic energy per unit mass of a linear-elastic soil at stress σ (J/kg):

@@ -44,6 +44,8 @@ fn ordered_box(key: &str, min: &[f64; 3], max: &[f64; 3]) -> Result<(), String> 
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
+use crate::neighbors::cell_list::MAX_CELLS;
+
 impl Scenario {
     /// Every check; the first failure is returned.
     pub fn validate(&self) -> Result<(), String> {
@@ -207,6 +209,16 @@ impl Scenario {
     fn validate_geometry(&self) -> Result<(), String> {
         let d = &self.domain;
         let dx = self.numerics.spacing;
+        // Neighbour cells are at least one kernel support (2h) wide.
+        let cells: f64 = (0..3)
+            .map(|a| ((d.max[a] - d.min[a]) / (2.0 * self.numerics.h_factor * dx)).max(1.0))
+            .product();
+        if cells > MAX_CELLS as f64 {
+            return Err(format!(
+                "key `domain` = {:?}..{:?}: needs about {cells:.3e} neighbour cells at numerics.spacing = {dx} m (limit {MAX_CELLS}); shrink the domain or enlarge the spacing",
+                d.min, d.max
+            ));
+        }
         let mut estimate = 0.0;
         for (k, b) in self.blocks.iter().enumerate() {
             let key = format!("blocks[{k}]");
@@ -294,8 +306,15 @@ impl Scenario {
                     ));
                 }
             }
+            // Along a periodic axis a tank spans the whole domain.
             estimate += (0..3)
-                .map(|a| (t.max[a] - t.min[a] + 2.0 * pad) / dx)
+                .map(|a| {
+                    if d.periodic[a] {
+                        (d.max[a] - d.min[a]) / dx
+                    } else {
+                        (t.max[a] - t.min[a] + 2.0 * pad) / dx
+                    }
+                })
                 .product::<f64>();
         }
         if self.walls.windows(2).any(|w| w[0].slip != w[1].slip) {

@@ -2,7 +2,9 @@
 mod bad_input;
 mod baselines;
 mod common;
+mod conservation;
 mod determinism;
+mod fuzz_input;
 mod kernel;
 mod neighbors;
 mod plots;

@@ -37,11 +37,18 @@ fn assert_same_outputs(a: &Path, b: &Path) {
         } else {
             let other = std::fs::read(b.join(&name))
                 .unwrap_or_else(|_| panic!("{n} is missing from {}", b.display()));
-            assert!(std::fs::read(a.join(&name)).unwrap() == other, "{n} differs");
+            assert!(
+                std::fs::read(a.join(&name)).unwrap() == other,
+                "{n} differs"
+            );
         }
         compared += 1;
     }
-    assert_eq!(compared, std::fs::read_dir(b).unwrap().count(), "file sets differ");
+    assert_eq!(
+        compared,
+        std::fs::read_dir(b).unwrap().count(),
+        "file sets differ"
+    );
     assert!(compared >= 5, "only {compared} files compared");
 }
 
@@ -53,7 +60,10 @@ fn resume_matches(name: &str, end: &str) {
         ..Default::default()
     };
     let full = run(&loaded, &opts(&whole)).unwrap();
-    assert!(!whole.join(FILE).exists(), "a completed run leaves no checkpoint");
+    assert!(
+        !whole.join(FILE).exists(),
+        "a completed run leaves no checkpoint"
+    );
     // Stop at a step that is neither an output step nor the first or last.
     let stop = full.summary.timing.steps * 3 / 7;
     let parts = temp_dir(&format!("resume-{name}-parts"));
@@ -121,14 +131,20 @@ fn checkpoints_of_other_scenarios_or_code_are_refused() {
     let other_params = resume(&sets("0.02"), "resting-body");
     assert!(other_params.contains("with parameters"), "{other_params}");
     let other_scenario = resume(&sets("0.01"), "dam-break");
-    assert!(other_scenario.contains("not of `dam-break`"), "{other_scenario}");
+    assert!(
+        other_scenario.contains("not of `dam-break`"),
+        "{other_scenario}"
+    );
     // The same checkpoint as if written by another version of the code.
     let bytes = std::fs::read(dir.join(FILE)).unwrap();
     let mut ck: Checkpoint = bincode::deserialize(&bytes).unwrap();
     ck.code_version = "0.0.0+0000000000000000".into();
     std::fs::write(dir.join(FILE), bincode::serialize(&ck).unwrap()).unwrap();
     let other_code = resume(&sets("0.01"), "resting-body");
-    assert!(other_code.contains("written by code version 0.0.0"), "{other_code}");
+    assert!(
+        other_code.contains("written by code version 0.0.0"),
+        "{other_code}"
+    );
     std::fs::write(dir.join(FILE), b"not a checkpoint").unwrap();
     let garbage = resume(&sets("0.01"), "resting-body");
     assert!(garbage.contains("not a checkpoint"), "{garbage}");
@@ -152,7 +168,10 @@ fn assert_complete(path: &Path) {
             assert!(cells.iter().all(|c| c.parse::<f64>().is_ok()), "{n}: {l}");
         }
     } else if n.ends_with(".vtu") || n.ends_with(".pvd") {
-        assert!(text().trim_end().ends_with("</VTKFile>"), "{n} is cut short");
+        assert!(
+            text().trim_end().ends_with("</VTKFile>"),
+            "{n} is cut short"
+        );
     } else if n.ends_with(".svg") {
         assert!(text().trim_end().ends_with("</svg>"), "{n} is cut short");
     } else if n.ends_with(".png") {
@@ -165,8 +184,16 @@ fn assert_complete(path: &Path) {
 }
 
 fn cli_args(dir: &Path, resume: bool) -> Vec<String> {
-    let mut a = vec!["--threads".into(), "2".into(), "scenario".into(), "dam-break".into()];
-    a.extend([if resume { "--resume" } else { "--out" }.into(), dir.display().to_string()]);
+    let mut a = vec![
+        "--threads".into(),
+        "2".into(),
+        "scenario".into(),
+        "dam-break".into(),
+    ];
+    a.extend([
+        if resume { "--resume" } else { "--out" }.into(),
+        dir.display().to_string(),
+    ]);
     a.push("--quiet".into());
     for s in sets("0.02")
         .into_iter()
@@ -181,8 +208,15 @@ fn cli_args(dir: &Path, resume: bool) -> Vec<String> {
 fn after_kill_9_every_file_is_complete_and_the_run_resumes_to_the_same_bytes() {
     let whole = temp_dir("kill-whole");
     let t0 = Instant::now();
-    let ok = Command::new(binary()).args(cli_args(&whole, false)).output().unwrap();
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let ok = Command::new(binary())
+        .args(cli_args(&whole, false))
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     let duration = t0.elapsed();
     // A moment in the run that changes from one test run to the next (printed to reproduce).
     let nanos = std::time::SystemTime::now()
@@ -193,9 +227,16 @@ fn after_kill_9_every_file_is_complete_and_the_run_resumes_to_the_same_bytes() {
     for k in 0..3u32 {
         let frac = ((nanos / (k + 1)) % 1000) as f64 / 1000.0;
         let delay = duration.mul_f64(0.1 + 0.8 * frac);
-        eprintln!("kill -9 after {:.3} s of a {:.3} s run", delay.as_secs_f64(), duration.as_secs_f64());
+        eprintln!(
+            "kill -9 after {:.3} s of a {:.3} s run",
+            delay.as_secs_f64(),
+            duration.as_secs_f64()
+        );
         let dir = temp_dir(&format!("kill-{k}"));
-        let mut child = Command::new(binary()).args(cli_args(&dir, false)).spawn().unwrap();
+        let mut child = Command::new(binary())
+            .args(cli_args(&dir, false))
+            .spawn()
+            .unwrap();
         std::thread::sleep(delay);
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
@@ -206,14 +247,24 @@ fn after_kill_9_every_file_is_complete_and_the_run_resumes_to_the_same_bytes() {
             }
         }
         if dir.join(FILE).exists() {
-            let r = Command::new(binary()).args(cli_args(&dir, true)).output().unwrap();
+            let r = Command::new(binary())
+                .args(cli_args(&dir, true))
+                .output()
+                .unwrap();
             assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
             let leftovers: Vec<_> = std::fs::read_dir(&dir)
                 .unwrap()
                 .filter_map(|e| e.ok())
-                .filter(|e| e.file_name().to_string_lossy().ends_with(sphpms::io::PARTIAL))
+                .filter(|e| {
+                    e.file_name()
+                        .to_string_lossy()
+                        .ends_with(sphpms::io::PARTIAL)
+                })
                 .collect();
-            assert!(leftovers.is_empty(), "partial files left after the resumed run");
+            assert!(
+                leftovers.is_empty(),
+                "partial files left after the resumed run"
+            );
             assert_same_outputs(&whole, &dir);
             resumed_once = true;
         }
