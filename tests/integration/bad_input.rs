@@ -139,3 +139,26 @@ fn a_blow_up_stops_at_once_and_keeps_the_outputs() {
         "{summary}"
     );
 }
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_an_error_before_the_run() {
+    let d = temp_dir("bad-out");
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("sub").display().to_string();
+    expect_error(
+        &["scenario", "dam-break", "--out", &out, "--quiet"],
+        &[&out],
+    );
+}
+
+#[test]
+fn too_little_free_space_is_an_error_before_the_run() {
+    let d = temp_dir("bad-space");
+    let e = sphpms::io::ensure_writable(&d, u64::MAX).unwrap_err();
+    assert!(
+        e.contains("MB free") && e.contains(&d.display().to_string()),
+        "{e}"
+    );
+    assert!(sphpms::io::ensure_writable(&d, 1).is_ok());
+}
