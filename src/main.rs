@@ -45,6 +45,19 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
     },
+    /// Speed of a step: water, soil and soil-with-body scenes at several sizes, on the
+    /// --threads count (default 2) and on 1 thread; a table, also written to OUT/bench.csv.
+    Bench {
+        /// Approximate particle counts of the scenes.
+        #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
+        sizes: Vec<usize>,
+        /// Timed steps per scene (after 2 warm-up steps); fewer for the largest sizes.
+        #[arg(long, default_value_t = 20)]
+        steps: u64,
+        /// Output folder.
+        #[arg(long, default_value = "reports/bench")]
+        out: PathBuf,
+    },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
         name: String,
@@ -93,7 +106,45 @@ fn main() -> ExitCode {
             run_scenario(&name, resume.or(out), &sets, quiet, resuming)
         }
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
+        Command::Bench { sizes, steps, out } => bench(&sizes, steps, cli.threads.unwrap_or(2), &out),
     }
+}
+
+fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> ExitCode {
+    use sphpms::bench::{measure, SceneType};
+    if let Err(e) = sphpms::io::ensure_writable(out, 0) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    let mut rows = Vec::new();
+    for kind in SceneType::ALL {
+        for &n in sizes {
+            // Keep each measurement to a few seconds: fewer steps for large scenes.
+            let k = (steps as f64 * (200_000.0 / n as f64).min(1.0)).ceil().max(3.0) as u64;
+            let mut counts = vec![threads];
+            if threads > 1 && n == sizes[sizes.len() / 2] {
+                counts.push(1);
+            }
+            for t in counts {
+                eprintln!("{} at about {n} particles, {t} thread(s), {k} steps ...", kind.name());
+                match measure(kind, n, k, t) {
+                    Ok(r) => rows.push(r),
+                    Err(e) => {
+                        eprintln!("error: {} at {n} particles: {e}", kind.name());
+                        return ExitCode::from(3);
+                    }
+                }
+            }
+        }
+    }
+    println!("{}", sphpms::bench::table(&rows).trim_end());
+    let csv = out.join("bench.csv");
+    if let Err(e) = sphpms::io::atomic_write(&csv, sphpms::bench::csv(&rows).as_bytes()) {
+        eprintln!("error: {}: {e}", csv.display());
+        return ExitCode::from(2);
+    }
+    println!("written to {}", csv.display());
+    ExitCode::SUCCESS
 }
 
 fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCode {

@@ -1,0 +1,194 @@
+//! The `bench` command: the speed of a step on three scene types (3D water dam break, soil
+//! block, soil block with a standing rigid body) at several sizes, on 2 threads and on 1. Prints
+//! one table (particles, neighbours, particle-steps/s, in-support pair interactions/s of the
+//! force pass, bytes per particle from the peak resident set) and writes it as CSV.
+
+use crate::particles::Kind;
+use crate::scenario::{self, Scene};
+use crate::solver::Solver;
+use std::time::Instant;
+
+/// The scene types measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SceneType {
+    Water,
+    Soil,
+    SoilWithBody,
+}
+
+impl SceneType {
+    pub const ALL: [SceneType; 3] = [SceneType::Water, SceneType::Soil, SceneType::SoilWithBody];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SceneType::Water => "water dam break",
+            SceneType::Soil => "soil block",
+            SceneType::SoilWithBody => "soil block + body",
+        }
+    }
+}
+
+/// A 3D scene: a 0.4 x 0.4 x 0.6 m column against the back wall of a 1.6 x 0.6 x 0.6 m tank,
+/// released at t = 0 (for soil, a sand at geostatic stress; with a standing body beside it).
+pub fn scene_text(kind: SceneType, spacing: f64) -> String {
+    let material = match kind {
+        SceneType::Water => {
+            "model = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n"
+        }
+        _ => {
+            "model = \"soil\"\nname = \"m\"\ndensity = 1800.0\nyoung_modulus = 5.0e6\npoisson_ratio = 0.3\nfriction_angle = 30.0\ncohesion = 0.0\nviscosity_alpha = 0.1\n"
+        }
+    };
+    let start = if kind == SceneType::Water {
+        "hydrostatic = true"
+    } else {
+        "geostatic = true"
+    };
+    let body = if kind == SceneType::SoilWithBody {
+        "[[bodies]]\nname = \"body\"\ncenter = [0.8, 0.15, 0.3]\nsize = [0.09, 0.3, 0.09]\ndensity = 2000.0\nvariant = \"recommended\"\n"
+    } else {
+        ""
+    };
+    let pad = 4.0 * spacing;
+    format!(
+        "name = \"bench\"\ndescription = \"bench\"\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
+         [domain]\nmin = [{lo}, {lo}, {lo}]\nmax = [{x}, 0.8, {z}]\n[[materials]]\n{material}\
+         [[blocks]]\nname = \"column\"\nmaterial = \"m\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.4, 0.6]\n{start}\n\
+         [[walls]]\nmin = [0.0, 0.0, 0.0]\nmax = [1.6, 0.5, 0.6]\nlayers = 3\nopen = [\"+y\"]\nslip = \"free-slip\"\n{body}",
+        lo = -pad,
+        x = 1.6 + pad,
+        z = 0.6 + pad,
+    )
+}
+
+/// Builds the scene of `kind` with about `target` particles.
+pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
+    let mut spacing = 0.02;
+    let mut scene = None;
+    for _ in 0..3 {
+        let (sc, _) = scenario::load_str(&scene_text(kind, spacing), "bench", &[])
+            .map_err(|e| e.to_string())?;
+        let s = Scene::build(&sc)?;
+        let n = s.particles.len();
+        scene = Some((s, sc.numerics.cfl));
+        if (n as f64 / target as f64 - 1.0).abs() < 0.1 {
+            break;
+        }
+        spacing *= (n as f64 / target as f64).cbrt();
+    }
+    let (scene, cfl) = scene.ok_or("no scene")?;
+    Solver::new(scene, cfl, None)
+}
+
+/// One measured line of the table.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub scene: &'static str,
+    pub threads: usize,
+    pub particles: usize,
+    pub neighbours: f64,
+    pub steps: u64,
+    pub particle_steps_per_s: f64,
+    pub interactions_per_s: f64,
+    pub bytes_per_particle: f64,
+}
+
+/// Resident set now and its peak since the last reset (bytes), from /proc (Linux).
+fn rss() -> (f64, f64) {
+    let text = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let field = |name: &str| {
+        text.lines()
+            .find(|l| l.starts_with(name))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse::<f64>().ok())
+            .map(|kb| kb * 1024.0)
+            .unwrap_or(f64::NAN)
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}
+
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// Measures `steps` steps (after 2 warm-up steps) of a scene on `threads` threads.
+pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Result<Row, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    pool.install(|| {
+        reset_peak_rss();
+        let (base, _) = rss();
+        let mut s = build(kind, target)?;
+        let n = s.scene.particles.len();
+        let moving = s
+            .scene
+            .particles
+            .kind
+            .iter()
+            .filter(|&&k| k != Kind::Wall)
+            .count();
+        for _ in 0..2 {
+            s.step(1.0).map_err(|e| e.to_string())?;
+        }
+        let pairs0 = s.interactions;
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            s.step(1.0).map_err(|e| e.to_string())?;
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        let (_, peak) = rss();
+        let pairs = (s.interactions - pairs0) as f64;
+        Ok(Row {
+            scene: kind.name(),
+            threads,
+            particles: n,
+            neighbours: pairs / steps as f64 / moving as f64,
+            steps,
+            particle_steps_per_s: n as f64 * steps as f64 / wall,
+            interactions_per_s: pairs / wall,
+            bytes_per_particle: (peak - base) / n as f64,
+        })
+    })
+}
+
+/// The table as Markdown.
+pub fn table(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| scene | threads | particles | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for r in rows {
+        s += &format!(
+            "| {} | {} | {} | {:.1} | {} | {:.3} | {:.1} | {:.0} |\n",
+            r.scene,
+            r.threads,
+            r.particles,
+            r.neighbours,
+            r.steps,
+            r.particle_steps_per_s / 1e6,
+            r.interactions_per_s / 1e6,
+            r.bytes_per_particle
+        );
+    }
+    s
+}
+
+/// The table as CSV.
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::from("scene,threads,particles,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle\n");
+    for r in rows {
+        s += &format!(
+            "{},{},{},{},{},{},{},{}\n",
+            r.scene,
+            r.threads,
+            r.particles,
+            r.neighbours,
+            r.steps,
+            r.particle_steps_per_s,
+            r.interactions_per_s,
+            r.bytes_per_particle
+        );
+    }
+    s
+}
