@@ -17,6 +17,19 @@ pub enum SceneType {
 }
 
 impl SceneType {
+    pub fn by_name(name: &str) -> Option<SceneType> {
+        Self::ALL.into_iter().find(|k| k.id() == name)
+    }
+
+    /// Short name for the command line.
+    pub fn id(self) -> &'static str {
+        match self {
+            SceneType::Water => "water",
+            SceneType::Soil => "soil",
+            SceneType::SoilWithBody => "soil-body",
+        }
+    }
+
     pub const ALL: [SceneType; 3] = [SceneType::Water, SceneType::Soil, SceneType::SoilWithBody];
 
     pub fn name(self) -> &'static str {
@@ -28,7 +41,7 @@ impl SceneType {
     }
 }
 
-/// A 3D scene: a 0.4 x 0.4 x 0.6 m column against the back wall of a 1.6 x 0.6 x 0.6 m tank,
+/// A 3D scene: a 0.6 m cube of medium against the back wall of a 1.6 x 0.7 x 0.6 m tank,
 /// released at t = 0 (for soil, a sand at geostatic stress; with a standing body beside it).
 pub fn scene_text(kind: SceneType, spacing: f64) -> String {
     let material = match kind {
@@ -45,7 +58,7 @@ pub fn scene_text(kind: SceneType, spacing: f64) -> String {
         "geostatic = true"
     };
     let body = if kind == SceneType::SoilWithBody {
-        "[[bodies]]\nname = \"body\"\ncenter = [0.8, 0.15, 0.3]\nsize = [0.09, 0.3, 0.09]\ndensity = 2000.0\nvariant = \"recommended\"\n"
+        "[[bodies]]\nname = \"body\"\ncenter = [1.0, 0.15, 0.3]\nsize = [0.09, 0.3, 0.09]\ndensity = 2000.0\nvariant = \"recommended\"\n"
     } else {
         ""
     };
@@ -53,8 +66,8 @@ pub fn scene_text(kind: SceneType, spacing: f64) -> String {
     format!(
         "name = \"bench\"\ndescription = \"bench\"\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
          [domain]\nmin = [{lo}, {lo}, {lo}]\nmax = [{x}, 0.8, {z}]\n[[materials]]\n{material}\
-         [[blocks]]\nname = \"column\"\nmaterial = \"m\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.4, 0.6]\n{start}\n\
-         [[walls]]\nmin = [0.0, 0.0, 0.0]\nmax = [1.6, 0.5, 0.6]\nlayers = 3\nopen = [\"+y\"]\nslip = \"free-slip\"\n{body}",
+         [[blocks]]\nname = \"column\"\nmaterial = \"m\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.6, 0.6, 0.6]\n{start}\n\
+         [[walls]]\nmin = [0.0, 0.0, 0.0]\nmax = [1.6, 0.7, 0.6]\nlayers = 3\nopen = [\"+y\"]\nslip = \"free-slip\"\n{body}",
         lo = -pad,
         x = 1.6 + pad,
         z = 0.6 + pad,
@@ -86,6 +99,8 @@ pub struct Row {
     pub scene: &'static str,
     pub threads: usize,
     pub particles: usize,
+    /// Medium and body particles (the others are fixed walls).
+    pub moving: usize,
     pub neighbours: f64,
     pub steps: u64,
     pub particle_steps_per_s: f64,
@@ -93,33 +108,25 @@ pub struct Row {
     pub bytes_per_particle: f64,
 }
 
-/// Resident set now and its peak since the last reset (bytes), from /proc (Linux).
-fn rss() -> (f64, f64) {
+/// Peak resident set of this process (bytes), from /proc (Linux; NaN elsewhere).
+fn peak_rss() -> f64 {
     let text = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    let field = |name: &str| {
-        text.lines()
-            .find(|l| l.starts_with(name))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|v| v.parse::<f64>().ok())
-            .map(|kb| kb * 1024.0)
-            .unwrap_or(f64::NAN)
-    };
-    (field("VmRSS:"), field("VmHWM:"))
+    text.lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse::<f64>().ok())
+        .map(|kb| kb * 1024.0)
+        .unwrap_or(f64::NAN)
 }
 
-fn reset_peak_rss() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
-}
-
-/// Measures `steps` steps (after 2 warm-up steps) of a scene on `threads` threads.
+/// Measures `steps` steps (after 2 warm-up steps) of a scene on `threads` threads. Run it in a
+/// fresh process (the `bench` command does) so that the peak resident set is this scene's.
 pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Result<Row, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| e.to_string())?;
     pool.install(|| {
-        reset_peak_rss();
-        let (base, _) = rss();
         let mut s = build(kind, target)?;
         let n = s.scene.particles.len();
         let moving = s
@@ -138,17 +145,17 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
             s.step(1.0).map_err(|e| e.to_string())?;
         }
         let wall = t0.elapsed().as_secs_f64();
-        let (_, peak) = rss();
         let pairs = (s.interactions - pairs0) as f64;
         Ok(Row {
             scene: kind.name(),
             threads,
             particles: n,
+            moving,
             neighbours: pairs / steps as f64 / moving as f64,
             steps,
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             interactions_per_s: pairs / wall,
-            bytes_per_particle: (peak - base) / n as f64,
+            bytes_per_particle: peak_rss() / n as f64,
         })
     })
 }
@@ -156,14 +163,15 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
 /// The table as Markdown.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| scene | threads | particles | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {} | {:.1} | {} | {:.3} | {:.1} | {:.0} |\n",
+            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} | {:.1} | {:.0} |\n",
             r.scene,
             r.threads,
             r.particles,
+            r.moving,
             r.neighbours,
             r.steps,
             r.particle_steps_per_s / 1e6,
@@ -174,21 +182,43 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
-/// The table as CSV.
-pub fn csv(rows: &[Row]) -> String {
-    let mut s = String::from("scene,threads,particles,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle\n");
-    for r in rows {
-        s += &format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.scene,
-            r.threads,
-            r.particles,
-            r.neighbours,
-            r.steps,
-            r.particle_steps_per_s,
-            r.interactions_per_s,
-            r.bytes_per_particle
-        );
+/// The CSV header and one row.
+pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle";
+
+pub fn csv_row(r: &Row) -> String {
+    format!(
+        "{},{},{},{},{},{},{},{},{}",
+        r.scene,
+        r.threads,
+        r.particles,
+        r.moving,
+        r.neighbours,
+        r.steps,
+        r.particle_steps_per_s,
+        r.interactions_per_s,
+        r.bytes_per_particle
+    )
+}
+
+/// Reads back a row written by [`csv_row`].
+pub fn parse_row(line: &str) -> Option<Row> {
+    let c: Vec<&str> = line.trim().split(',').collect();
+    if c.len() != 9 {
+        return None;
     }
-    s
+    let scene = SceneType::ALL
+        .into_iter()
+        .find(|k| k.name() == c[0])?
+        .name();
+    Some(Row {
+        scene,
+        threads: c[1].parse().ok()?,
+        particles: c[2].parse().ok()?,
+        moving: c[3].parse().ok()?,
+        neighbours: c[4].parse().ok()?,
+        steps: c[5].parse().ok()?,
+        particle_steps_per_s: c[6].parse().ok()?,
+        interactions_per_s: c[7].parse().ok()?,
+        bytes_per_particle: c[8].parse().ok()?,
+    })
 }

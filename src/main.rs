@@ -58,6 +58,14 @@ enum Command {
         #[arg(long, default_value = "reports/bench")]
         out: PathBuf,
     },
+    /// One measurement of `bench`, in its own process (prints one CSV row).
+    #[command(hide = true)]
+    BenchOne {
+        scene: String,
+        size: usize,
+        steps: u64,
+        threads: usize,
+    },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
         name: String,
@@ -106,31 +114,87 @@ fn main() -> ExitCode {
             run_scenario(&name, resume.or(out), &sets, quiet, resuming)
         }
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
-        Command::Bench { sizes, steps, out } => bench(&sizes, steps, cli.threads.unwrap_or(2), &out),
+        Command::Bench { sizes, steps, out } => {
+            bench(&sizes, steps, cli.threads.unwrap_or(2), &out)
+        }
+        Command::BenchOne {
+            scene,
+            size,
+            steps,
+            threads,
+        } => {
+            let Some(kind) = sphpms::bench::SceneType::by_name(&scene) else {
+                eprintln!("error: unknown bench scene `{scene}`");
+                return ExitCode::from(2);
+            };
+            match sphpms::bench::measure(kind, size, steps, threads) {
+                Ok(r) => {
+                    println!("{}", sphpms::bench::csv_row(&r));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(3)
+                }
+            }
+        }
     }
 }
 
 fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> ExitCode {
-    use sphpms::bench::{measure, SceneType};
+    use sphpms::bench::{parse_row, SceneType};
     if let Err(e) = sphpms::io::ensure_writable(out, 0) {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: cannot find this program to run the measurements: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let mut rows = Vec::new();
     for kind in SceneType::ALL {
         for &n in sizes {
             // Keep each measurement to a few seconds: fewer steps for large scenes.
-            let k = (steps as f64 * (200_000.0 / n as f64).min(1.0)).ceil().max(3.0) as u64;
+            let k = (steps as f64 * (200_000.0 / n as f64).min(1.0))
+                .ceil()
+                .max(3.0) as u64;
             let mut counts = vec![threads];
             if threads > 1 && n == sizes[sizes.len() / 2] {
                 counts.push(1);
             }
             for t in counts {
-                eprintln!("{} at about {n} particles, {t} thread(s), {k} steps ...", kind.name());
-                match measure(kind, n, k, t) {
-                    Ok(r) => rows.push(r),
-                    Err(e) => {
-                        eprintln!("error: {} at {n} particles: {e}", kind.name());
+                eprintln!(
+                    "{} at about {n} particles, {t} thread(s), {k} steps ...",
+                    kind.name()
+                );
+                // A fresh process per measurement: its peak resident set is the scene's.
+                let run = std::process::Command::new(&exe)
+                    .args([
+                        "bench-one",
+                        kind.id(),
+                        &n.to_string(),
+                        &k.to_string(),
+                        &t.to_string(),
+                    ])
+                    .output();
+                let row = run.ok().filter(|o| o.status.success()).and_then(|o| {
+                    parse_row(
+                        String::from_utf8_lossy(&o.stdout)
+                            .lines()
+                            .last()
+                            .unwrap_or(""),
+                    )
+                });
+                match row {
+                    Some(r) => rows.push(r),
+                    None => {
+                        eprintln!(
+                            "error: {} at {n} particles: the measurement failed",
+                            kind.name()
+                        );
                         return ExitCode::from(3);
                     }
                 }
@@ -139,7 +203,10 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
     }
     println!("{}", sphpms::bench::table(&rows).trim_end());
     let csv = out.join("bench.csv");
-    if let Err(e) = sphpms::io::atomic_write(&csv, sphpms::bench::csv(&rows).as_bytes()) {
+    let text: Vec<String> = std::iter::once(sphpms::bench::CSV_HEADER.to_string())
+        .chain(rows.iter().map(sphpms::bench::csv_row))
+        .collect();
+    if let Err(e) = sphpms::io::atomic_write(&csv, (text.join("\n") + "\n").as_bytes()) {
         eprintln!("error: {}: {e}", csv.display());
         return ExitCode::from(2);
     }

@@ -15,6 +15,21 @@ pub enum Kind {
     Body = 2,
 }
 
+/// One particle's attributes, while it is moved by [`Particles::reorder`].
+#[derive(Clone, Copy)]
+struct Record {
+    id: u32,
+    kind: Kind,
+    material: u16,
+    body: u32,
+    pos: Vec3,
+    vel: Vec3,
+    rho: Real,
+    mass: Real,
+    pressure: Real,
+    stress: Mat3,
+}
+
 /// All particles of a scene. Every attribute vector has the same length.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Particles {
@@ -33,14 +48,10 @@ pub struct Particles {
     pub rho: Vec<Real>,
     /// Mass (kg).
     pub mass: Vec<Real>,
-    /// Rate of density change Dρ/Dt (kg/m³/s) at the end of the last step.
-    pub drho: Vec<Real>,
     /// Pressure (Pa); for soil, `-tr(σ)/3`.
     pub pressure: Vec<Real>,
     /// Cauchy stress (Pa, tension positive); empty when the scene has no soil.
     pub stress: Vec<Mat3>,
-    /// Stress rate dσ/dt (Pa/s) at the end of the last step; empty when the scene has no soil.
-    pub dstress: Vec<Mat3>,
 }
 
 impl Particles {
@@ -71,40 +82,84 @@ impl Particles {
         self.pos.push(pos);
         self.vel.push(Vec3::zeros());
         self.rho.push(rho);
-        self.drho.push(0.0);
         self.mass.push(mass);
         self.pressure.push(pressure);
     }
 
-    /// Reorders every attribute so that new slot `k` holds old particle `order[k]`.
-    pub fn reorder(&mut self, order: &[usize]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, order: &[usize]) {
-            if v.is_empty() {
-                return;
+    /// Reorders every attribute in place so that new slot `k` holds old particle `order[k]`,
+    /// by following the cycles of the permutation: no copy of the arrays is made, and a
+    /// near-identity order (particles rarely change cell between steps) costs little.
+    /// `done` is scratch, resized here.
+    pub fn reorder(&mut self, order: &[u32], done: &mut Vec<bool>) {
+        done.clear();
+        done.resize(self.len(), false);
+        let soil = !self.stress.is_empty();
+        for start in 0..order.len() {
+            if done[start] || order[start] as usize == start {
+                continue;
             }
-            let permuted: Vec<T> = order.iter().map(|&k| v[k]).collect();
-            *v = permuted;
+            let saved = self.take(start, soil);
+            let mut k = start;
+            loop {
+                done[k] = true;
+                let src = order[k] as usize;
+                if src == start {
+                    self.put(k, saved, soil);
+                    break;
+                }
+                self.copy(k, src, soil);
+                k = src;
+            }
         }
-        apply(&mut self.id, order);
-        apply(&mut self.kind, order);
-        apply(&mut self.material, order);
-        apply(&mut self.body, order);
-        apply(&mut self.pos, order);
-        apply(&mut self.vel, order);
-        apply(&mut self.rho, order);
-        apply(&mut self.drho, order);
-        apply(&mut self.mass, order);
-        apply(&mut self.pressure, order);
-        apply(&mut self.stress, order);
-        apply(&mut self.dstress, order);
+    }
+
+    fn take(&self, k: usize, soil: bool) -> Record {
+        Record {
+            id: self.id[k],
+            kind: self.kind[k],
+            material: self.material[k],
+            body: self.body[k],
+            pos: self.pos[k],
+            vel: self.vel[k],
+            rho: self.rho[k],
+            mass: self.mass[k],
+            pressure: self.pressure[k],
+            stress: if soil { self.stress[k] } else { Mat3::zeros() },
+        }
+    }
+
+    fn put(&mut self, k: usize, r: Record, soil: bool) {
+        self.id[k] = r.id;
+        self.kind[k] = r.kind;
+        self.material[k] = r.material;
+        self.body[k] = r.body;
+        self.pos[k] = r.pos;
+        self.vel[k] = r.vel;
+        self.rho[k] = r.rho;
+        self.mass[k] = r.mass;
+        self.pressure[k] = r.pressure;
+        if soil {
+            self.stress[k] = r.stress;
+        }
+    }
+
+    fn copy(&mut self, dst: usize, src: usize, soil: bool) {
+        let r = self.take(src, soil);
+        self.put(dst, r, soil);
     }
 
     /// Slot of each particle id: `slot[id] = k` (for writing in creation order).
     pub fn slots_by_id(&self) -> Vec<usize> {
-        let mut slot = vec![0; self.len()];
+        let mut slot = Vec::new();
+        self.fill_slots(&mut slot);
+        slot
+    }
+
+    /// [`Particles::slots_by_id`] into an existing vector.
+    pub fn fill_slots(&self, slot: &mut Vec<usize>) {
+        slot.resize(self.len(), 0);
         for (k, &id) in self.id.iter().enumerate() {
             slot[id as usize] = k;
         }
-        slot
     }
 }

@@ -1,12 +1,17 @@
-//! Cell-linked list with cells of edge at least the kernel support, built by a counting sort.
-//! After `sort`, particles of one cell are contiguous, cells in x-fastest order, so each
-//! particle gathers from its 27 surrounding cells in a fixed order: sums do not depend on the
-//! number of threads.
+//! Cell-linked list with cells of edge at least half the kernel support, built by a counting
+//! sort. After `sort`, particles of one cell are contiguous, cells in x-fastest order, so each
+//! particle gathers from its 5 x 5 x 5 surrounding cells in a fixed order: sums do not depend on
+//! the number of threads. With cells of half the support `r` the scanned volume is
+//! `(5 r/2)³ = 15.6 r³` instead of `(3 r)³ = 27 r³` with cells of `r`: 1.7 times fewer
+//! candidates per particle for the same neighbours (the sphere of support is `4.2 r³`).
 
 use crate::math::{Real, Vec3};
 
 /// Most cells a grid may have (4 bytes each).
 pub const MAX_CELLS: usize = 1 << 26;
+
+/// Cells visited on each side of a particle's cell (cells are half a support wide).
+const REACH: usize = 2;
 
 /// The simulation box; periodic axes wrap, the others end the run if a particle leaves.
 #[derive(Clone, Debug, PartialEq)]
@@ -71,11 +76,13 @@ pub struct CellList {
     /// Cell of each sorted particle.
     cell_of: Vec<u32>,
     scratch_cell: Vec<u32>,
+    next: Vec<u32>,
+    order: Vec<u32>,
 }
 
 impl CellList {
-    /// A grid for neighbours closer than `radius`. Periodic axes need at least 3 cells, so that
-    /// no cell is visited twice.
+    /// A grid for neighbours closer than `radius`, with cells of edge at least `radius / 2`.
+    /// Periodic axes need at least 5 cells (2.5 radii), so that no cell is visited twice.
     pub fn new(domain: Domain, radius: Real) -> Result<Self, String> {
         let len = domain.length();
         let mut dims = [1usize; 3];
@@ -87,12 +94,12 @@ impl CellList {
                     len[a]
                 ));
             }
-            let n = ((len[a] / radius).floor() as usize).max(1);
-            if domain.periodic[a] && n < 3 {
+            let n = ((len[a] / (0.5 * radius)).floor() as usize).max(1);
+            if domain.periodic[a] && n < 2 * REACH + 1 {
                 return Err(format!(
-                    "periodic axis {a} is {} m long, must be at least 3 kernel supports ({} m)",
+                    "periodic axis {a} is {} m long, must be at least 2.5 kernel supports ({} m)",
                     len[a],
-                    3.0 * radius
+                    2.5 * radius
                 ));
             }
             if n > 1 << 20 {
@@ -114,6 +121,8 @@ impl CellList {
             cell_start: vec![0; ncell + 1],
             cell_of: Vec::new(),
             scratch_cell: Vec::new(),
+            next: Vec::new(),
+            order: Vec::new(),
         })
     }
 
@@ -138,8 +147,8 @@ impl CellList {
 
     /// Counting sort of the particles by cell. Returns the order (`order[k]` = old index of the
     /// particle now at `k`); the caller reorders its arrays with it. Stable: particles of one
-    /// cell keep their previous relative order.
-    pub fn sort(&mut self, pos: &[Vec3]) -> Vec<usize> {
+    /// cell keep their previous relative order. Allocates nothing once the buffers have grown.
+    pub fn sort(&mut self, pos: &[Vec3]) -> &[u32] {
         let ncell = self.cell_start.len() - 1;
         let mut cell = std::mem::take(&mut self.scratch_cell);
         cell.clear();
@@ -156,56 +165,74 @@ impl CellList {
         for c in 0..ncell {
             counts[c + 1] += counts[c];
         }
-        let mut next: Vec<u32> = counts[..ncell].to_vec();
-        let mut order = vec![0usize; pos.len()];
+        self.next.clear();
+        self.next.extend_from_slice(&counts[..ncell]);
+        self.order.clear();
+        self.order.resize(pos.len(), 0);
         for (i, &c) in self.scratch_cell.iter().enumerate() {
-            let slot = &mut next[c as usize];
-            order[*slot as usize] = i;
+            let slot = &mut self.next[c as usize];
+            self.order[*slot as usize] = i as u32;
             *slot += 1;
         }
         self.cell_of.clear();
+        let (order, cells) = (&self.order, &self.scratch_cell);
         self.cell_of
-            .extend(order.iter().map(|&i| self.scratch_cell[i]));
-        order
+            .extend(order.iter().map(|&i| cells[i as usize]));
+        &self.order
     }
 
     /// Calls `f(j, x_ij, r)` for every particle `j != i` with `r = |x_i - x_j| < radius`, in a
-    /// fixed order. `pos` must be the sorted positions of the last `sort`. The three cells of a
-    /// row along x are contiguous in memory, so each of the 9 rows is one range (unless it wraps
-    /// around a periodic x axis).
+    /// fixed order. `pos` must be the sorted positions of the last `sort`. The five cells of a
+    /// row along x are contiguous in memory, so each of the 25 rows is one range (unless it
+    /// wraps around a periodic x axis).
     #[inline]
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
+        if self.domain.periodic.iter().any(|&p| p) {
+            self.stencil::<true>(i, pos, &mut f)
+        } else {
+            self.stencil::<false>(i, pos, &mut f)
+        }
+    }
+
+    #[inline(always)]
+    fn stencil<const PERIODIC: bool>(
+        &self,
+        i: usize,
+        pos: &[Vec3],
+        f: &mut impl FnMut(usize, Vec3, Real),
+    ) {
         let ci = self.cell_of[i] as usize;
         let nx = self.dims[0];
         let c = [ci % nx, (ci / nx) % self.dims[1], ci / (nx * self.dims[1])];
         let r2max = self.radius * self.radius;
         let xi = pos[i];
-        let periodic_any = self.domain.periodic.iter().any(|&p| p);
         let mut visit = |s: usize, e: usize| {
-            for (j, xj) in pos.iter().enumerate().take(e).skip(s) {
-                let xij = if periodic_any {
+            for (k, xj) in pos[s..e].iter().enumerate() {
+                let xij = if PERIODIC {
                     self.domain.separation(&xi, xj)
                 } else {
                     xi - xj
                 };
                 let r2 = xij.norm_squared();
+                let j = s + k;
                 if r2 < r2max && j != i {
                     f(j, xij, r2.sqrt());
                 }
             }
         };
-        let x_wraps = self.domain.periodic[0] && (c[0] == 0 || c[0] + 1 == nx);
-        let (x_lo, x_hi) = (c[0].saturating_sub(1), (c[0] + 1).min(nx - 1));
-        for dz in -1i64..=1 {
+        let reach = REACH as i64;
+        let x_wraps = PERIODIC && self.domain.periodic[0] && (c[0] < REACH || c[0] + REACH >= nx);
+        let (x_lo, x_hi) = (c[0].saturating_sub(REACH), (c[0] + REACH).min(nx - 1));
+        for dz in -reach..=reach {
             let Some(z) = self.neighbor_coord(c[2], dz, 2) else {
                 continue;
             };
-            for dy in -1i64..=1 {
+            for dy in -reach..=reach {
                 let Some(y) = self.neighbor_coord(c[1], dy, 1) else {
                     continue;
                 };
                 if x_wraps {
-                    for dx in -1i64..=1 {
+                    for dx in -reach..=reach {
                         if let Some(x) = self.neighbor_coord(c[0], dx, 0) {
                             let cell = self.cell_index([x, y, z]);
                             visit(

@@ -209,9 +209,9 @@ impl Scenario {
     fn validate_geometry(&self) -> Result<(), String> {
         let d = &self.domain;
         let dx = self.numerics.spacing;
-        // Neighbour cells are at least one kernel support (2h) wide.
+        // Neighbour cells are at least half a kernel support (h) wide.
         let cells: f64 = (0..3)
-            .map(|a| ((d.max[a] - d.min[a]) / (2.0 * self.numerics.h_factor * dx)).max(1.0))
+            .map(|a| ((d.max[a] - d.min[a]) / (self.numerics.h_factor * dx)).max(1.0))
             .product();
         if cells > MAX_CELLS as f64 {
             return Err(format!(

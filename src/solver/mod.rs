@@ -33,7 +33,7 @@ use crate::physics::Fields;
 use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::schema::Slip;
 use crate::scenario::Scene;
-use parallel::{par_map, par_max, par_zip3};
+use parallel::{par_for, par_map, par_max, par_zip2, par_zip3};
 pub use timestep::BlowUp;
 
 /// The medium of a scene, and so the physics of its passes.
@@ -78,10 +78,19 @@ pub struct Solver {
     amax: Real,
     /// Accelerations of the last force pass (m/s²), in the current particle order.
     pub acc: Vec<Vec3>,
-    force: Vec<(Vec3, u32)>,
+    /// In-support neighbours of each particle in the last force pass.
+    pairs: Vec<u32>,
+    /// Velocity a neighbour shows the viscosity: its own, or a wall's Adami ghost velocity.
     visc_vel: Vec<Vec3>,
+    /// Sound speed of each particle (water scenes; empty for soil, whose wave speed is fixed).
     sound: Vec<Real>,
     art: Vec<Mat3>,
+    /// Rate of density change Dρ/Dt of each particle in this step (kg/m³/s).
+    drho: Vec<Real>,
+    /// Scratch of the in-place reorder.
+    sort_done: Vec<bool>,
+    /// Slots of the wall particles after the last sort, and their Adami sums.
+    wall_slots: Vec<u32>,
     wall_sums: Vec<WallSums>,
     has_walls: bool,
     /// Slot of each particle id after the last sort.
@@ -123,17 +132,21 @@ impl Solver {
             relaxation_time: 0.0,
             amax: scene.gravity.norm(),
             acc: vec![Vec3::zeros(); n],
-            force: vec![(Vec3::zeros(), 0); n],
+            pairs: vec![0; n],
             visc_vel: vec![Vec3::zeros(); n],
-            sound: vec![0.0; n],
+            sound: Vec::new(),
             art: Vec::new(),
-            wall_sums: vec![WallSums::default(); n],
+            drho: vec![0.0; n],
+            sort_done: Vec::new(),
+            wall_slots: Vec::new(),
+            wall_sums: Vec::new(),
             has_walls,
             slot: Vec::new(),
             body_eos: Vec::new(),
             scene,
         };
         if let Medium::Water(w) = medium {
+            s.sound = vec![0.0; n];
             s.body_eos = s
                 .scene
                 .bodies
@@ -144,10 +157,6 @@ impl Solver {
                     ..w.eos
                 })
                 .collect();
-        }
-        if matches!(medium, Medium::Soil(_)) {
-            s.scene.particles.dstress = vec![Mat3::zeros(); n];
-            s.sound.fill(signal);
         }
         s.sort();
         for (b, &(v, w)) in s.scene.bodies.bodies.iter_mut().zip(&s.scene.body_motion) {
@@ -213,9 +222,17 @@ impl Solver {
     /// Sorts the particles by cell and rebuilds the cell list.
     pub fn sort(&mut self) {
         let order = self.cells.sort(&self.scene.particles.pos);
-        self.scene.particles.reorder(&order);
+        self.scene.particles.reorder(order, &mut self.sort_done);
+        if self.has_walls {
+            let kind = &self.scene.particles.kind;
+            self.wall_slots.clear();
+            self.wall_slots
+                .extend((0..kind.len() as u32).filter(|&i| kind[i as usize] == Kind::Wall));
+            self.wall_sums
+                .resize(self.wall_slots.len(), WallSums::default());
+        }
         if !self.scene.bodies.is_empty() {
-            self.slot = self.scene.particles.slots_by_id();
+            self.scene.particles.fill_slots(&mut self.slot);
         }
     }
 
@@ -263,7 +280,7 @@ impl Solver {
     /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
     fn walls(&mut self) {
         let p = &mut self.scene.particles;
-        self.visc_vel.clone_from(&p.vel);
+        par_map(&mut self.visc_vel, |i| p.vel[i]);
         if !self.has_walls {
             return;
         }
@@ -271,25 +288,22 @@ impl Solver {
         let soil = matches!(self.medium, Medium::Soil(_));
         let (kind, pos, vel, rho, pr, stress) =
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
-        par_map(&mut self.wall_sums, |i| {
+        let slots = &self.wall_slots;
+        par_map(&mut self.wall_sums, |k| {
             let mut s = WallSums::default();
-            if kind[i] == Kind::Wall {
-                cells.for_each_neighbor(i, pos, |j, xij, r| {
-                    if kind[j] != Kind::Wall {
-                        let w = kernel.w(r);
-                        s.add(w, pr[j], rho[j], &xij, &vel[j]);
-                        if soil {
-                            s.add_stress(w, &stress[j]);
-                        }
+            cells.for_each_neighbor(slots[k] as usize, pos, |j, xij, r| {
+                if kind[j] != Kind::Wall {
+                    let w = kernel.w(r);
+                    s.add(w, pr[j], rho[j], &xij, &vel[j]);
+                    if soil {
+                        s.add_stress(w, &stress[j]);
                     }
-                });
-            }
+                }
+            });
             s
         });
-        for (i, s) in self.wall_sums.iter().enumerate() {
-            if p.kind[i] != Kind::Wall {
-                continue;
-            }
+        for (&i, s) in self.wall_slots.iter().zip(&self.wall_sums) {
+            let i = i as usize;
             self.visc_vel[i] = s.no_slip_velocity();
             match self.medium {
                 Medium::Water(w) => {
@@ -304,9 +318,11 @@ impl Solver {
         }
     }
 
-    /// Stage 6's pass: `Dρ/Dt` (and for soil `dσ/dt`) of every medium particle.
-    fn continuity(&mut self) {
-        let mut drho = std::mem::take(&mut self.scene.particles.drho);
+    /// Stage 6's pass: `Dρ/Dt` of every medium and body particle; for soil also the stress,
+    /// advanced in place over `dt` by the Drucker-Prager rate and returned to the yield surface
+    /// (no neighbour reads the stress in this pass), and the pressure `-tr σ / 3`.
+    fn continuity(&mut self, dt: Real) {
+        let mut drho = std::mem::take(&mut self.drho);
         match self.medium {
             Medium::Water(w) => {
                 let (view, cells) = (self.water_view(w), &self.cells);
@@ -319,84 +335,72 @@ impl Solver {
                 });
             }
             Medium::Soil(s) => {
-                let mut dstress = std::mem::take(&mut self.scene.particles.dstress);
-                {
-                    let (view, cells) = (self.soil_view(s), &self.cells);
-                    let mut both = vec![(0.0, Mat3::zeros()); drho.len()];
-                    par_map(&mut both, |i| {
-                        if view.f.kind[i] != Kind::Wall {
-                            let (d, l) = soil_continuity(&view, cells, i);
-                            (d, s.dp.stress_rate(&view.stress[i], &l))
-                        } else {
-                            (0.0, Mat3::zeros())
-                        }
-                    });
-                    for (k, (d, ds)) in both.into_iter().enumerate() {
-                        drho[k] = d;
-                        dstress[k] = ds;
-                    }
-                }
-                self.scene.particles.dstress = dstress;
-            }
-        }
-        self.scene.particles.drho = drho;
-    }
-
-    /// Stage 6's density (and stress) update over `dt`.
-    fn density_update(&mut self, dt: Real) {
-        let p = &mut self.scene.particles;
-        let (kind, drho) = (&p.kind, &p.drho);
-        match self.medium {
-            Medium::Water(w) => {
-                let (body, body_eos) = (&p.body, &self.body_eos);
-                p.rho
-                    .iter_mut()
-                    .zip(p.pressure.iter_mut())
-                    .enumerate()
-                    .for_each(|(i, (rho, pr))| match kind[i] {
-                        Kind::Medium => {
-                            *rho += drho[i] * dt;
-                            *pr = w.eos.pressure(*rho);
-                        }
-                        Kind::Body => {
-                            *rho += drho[i] * dt;
-                            *pr = body_eos[body[i] as usize].pressure(*rho);
-                        }
-                        Kind::Wall => {}
-                    });
-            }
-            Medium::Soil(s) => {
-                let dstress = &p.dstress;
+                let p = &mut self.scene.particles;
+                let fields = Fields {
+                    kernel: self.scene.kernel,
+                    gravity: self.scene.gravity,
+                    no_slip: self.scene.slip == Slip::NoSlip,
+                    kind: &p.kind,
+                    pos: &p.pos,
+                    vel: &p.vel,
+                    visc_vel: &self.visc_vel,
+                    rho: &p.rho,
+                    mass: &p.mass,
+                };
+                let cells = &self.cells;
                 par_zip3(
-                    &mut p.rho,
-                    &mut p.pressure,
+                    &mut drho,
                     &mut p.stress,
-                    |i, rho, pr, sigma| {
-                        if kind[i] != Kind::Wall {
-                            *rho += drho[i] * dt;
-                            *sigma = s.dp.return_map(&(*sigma + dstress[i] * dt));
+                    &mut p.pressure,
+                    |i, d, sigma, pr| {
+                        if fields.kind[i] != Kind::Wall {
+                            let (rate, l) = soil_continuity(&fields, cells, i);
+                            *d = rate;
+                            *sigma =
+                                s.dp.return_map(&(*sigma + s.dp.stress_rate(sigma, &l) * dt));
                             *pr = -sigma.trace() / 3.0;
+                        } else {
+                            *d = 0.0;
                         }
                     },
                 );
             }
         }
+        self.drho = drho;
+    }
+
+    /// Stage 6's density update over `dt` (and, for water, the pressure).
+    fn density_update(&mut self, dt: Real) {
+        let p = &mut self.scene.particles;
+        let (kind, drho, body, body_eos) = (&p.kind, &self.drho, &p.body, &self.body_eos);
+        let water = match self.medium {
+            Medium::Water(w) => Some(w),
+            Medium::Soil(_) => None,
+        };
+        par_zip2(&mut p.rho, &mut p.pressure, |i, rho, pr| {
+            if kind[i] == Kind::Wall {
+                return;
+            }
+            *rho += drho[i] * dt;
+            if let Some(w) = water {
+                *pr = match kind[i] {
+                    Kind::Body => body_eos[body[i] as usize].pressure(*rho),
+                    _ => w.eos.pressure(*rho),
+                };
+            }
+        });
     }
 
     /// Drift `x += v dt` (with `dt` given) of every medium particle, wrapped into the domain.
     fn drift(&mut self, dt: Real) {
         let p = &mut self.scene.particles;
-        let (kind, domain) = (&p.kind, &self.scene.domain);
-        p.pos
-            .iter_mut()
-            .zip(p.vel.iter())
-            .enumerate()
-            .for_each(|(i, (x, v))| {
-                if kind[i] != Kind::Wall {
-                    *x += *v * dt;
-                    domain.wrap(x);
-                }
-            });
+        let (kind, vel, domain) = (&p.kind, &p.vel, &self.scene.domain);
+        par_for(&mut p.pos, |i, x| {
+            if kind[i] != Kind::Wall {
+                *x += vel[i] * dt;
+                domain.wrap(x);
+            }
+        });
     }
 
     /// Advances one step of at most `dt_max` seconds; returns the step taken.
@@ -445,7 +449,7 @@ impl Solver {
             } else {
                 1.0
             };
-            p.vel.iter_mut().enumerate().for_each(|(i, v)| {
+            par_for(&mut p.vel, |i, v| {
                 if kind[i] != Kind::Wall {
                     *v = (*v + acc[i] * dt) * damping;
                 }
@@ -454,7 +458,7 @@ impl Solver {
         self.drift(dt);
         // Stages 5 to 7.
         self.correct_bodies(dt, true);
-        self.continuity();
+        self.continuity(dt);
         self.density_update(dt);
         self.correct_bodies(dt, false);
         self.time += dt;
@@ -490,7 +494,8 @@ impl Solver {
 
     /// Stage 4's pass: accelerations of every medium and body particle.
     fn force_pass(&mut self) {
-        let mut force = std::mem::take(&mut self.force);
+        let mut acc = std::mem::take(&mut self.acc);
+        let mut pairs = std::mem::take(&mut self.pairs);
         match self.medium {
             Medium::Water(w) => {
                 let (rho, kind, body, body_eos) = (
@@ -504,12 +509,12 @@ impl Solver {
                     _ => w.eos.sound_speed(rho[i]),
                 });
                 let (view, cells) = (self.water_view(w), &self.cells);
-                par_map(&mut force, |i| {
-                    if view.f.kind[i] != Kind::Wall {
+                par_zip2(&mut acc, &mut pairs, |i, a, n| {
+                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
                         water_acceleration(&view, cells, i)
                     } else {
                         (Vec3::zeros(), 0)
-                    }
+                    };
                 });
             }
             Medium::Soil(s) => {
@@ -526,23 +531,18 @@ impl Solver {
                     });
                 }
                 let (view, cells) = (self.soil_view(s), &self.cells);
-                par_map(&mut force, |i| {
-                    if view.f.kind[i] != Kind::Wall {
+                par_zip2(&mut acc, &mut pairs, |i, a, n| {
+                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
                         soil_acceleration(&view, cells, i)
                     } else {
                         (Vec3::zeros(), 0)
-                    }
+                    };
                 });
             }
         }
-        let mut pairs = 0u64;
-        for (k, &(a, n)) in force.iter().enumerate() {
-            self.acc[k] = a;
-            pairs += n as u64;
-        }
-        self.interactions += pairs;
-        let acc = &self.acc;
+        self.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
         self.amax = par_max(acc.len(), |i| acc[i].norm());
-        self.force = force;
+        self.acc = acc;
+        self.pairs = pairs;
     }
 }

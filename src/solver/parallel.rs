@@ -14,6 +14,27 @@ pub fn par_map<T: Send>(out: &mut [T], f: impl Fn(usize) -> T + Sync + Send) {
         .for_each(|(i, o)| *o = f(i));
 }
 
+/// `f(i, &mut a[i])` for every particle, in parallel.
+pub fn par_for<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
+    a.par_iter_mut()
+        .with_min_len(CHUNK)
+        .enumerate()
+        .for_each(|(i, x)| f(i, x));
+}
+
+/// `f(i, &mut a[i], &mut b[i])` for every particle, in parallel.
+pub fn par_zip2<A: Send, B: Send>(
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut A, &mut B) + Sync + Send,
+) {
+    a.par_iter_mut()
+        .zip(b.par_iter_mut())
+        .with_min_len(CHUNK)
+        .enumerate()
+        .for_each(|(i, (x, y))| f(i, x, y));
+}
+
 /// `f(i, &mut a[i], &mut b[i], &mut c[i])` for every particle, in parallel.
 pub fn par_zip3<A: Send, B: Send, C: Send>(
     a: &mut [A],

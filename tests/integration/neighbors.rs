@@ -14,7 +14,7 @@ fn cloud(seed: &[(f64, f64, f64)], domain: &Domain) -> Vec<Vec3> {
 fn check(domain: Domain, pos: Vec<Vec3>, radius: f64) {
     let mut cells = CellList::new(domain.clone(), radius).unwrap();
     let order = cells.sort(&pos);
-    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k]).collect();
+    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
     for i in 0..sorted.len() {
         let mut found = Vec::new();
         cells.for_each_neighbor(i, &sorted, |j, xij, r| {
@@ -48,7 +48,7 @@ fn periodic_neighbours_wrap_around() {
     let pos = vec![Vec3::new(0.02, 0.5, 0.5), Vec3::new(0.97, 0.5, 0.5)];
     let mut cells = CellList::new(domain, 0.1).unwrap();
     let order = cells.sort(&pos);
-    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k]).collect();
+    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
     let mut seen = Vec::new();
     cells.for_each_neighbor(0, &sorted, |j, xij, r| seen.push((j, xij.x, r)));
     assert_eq!(seen.len(), 1);
@@ -59,7 +59,7 @@ fn periodic_neighbours_wrap_around() {
 fn too_short_periodic_axis_is_an_error() {
     let domain = Domain {
         min: Vec3::zeros(),
-        max: Vec3::new(1.0, 1.0, 0.25),
+        max: Vec3::new(1.0, 1.0, 0.24), // 2.4 supports: fewer than 5 half-support cells
         periodic: [false, false, true],
     };
     assert!(CellList::new(domain, 0.1).is_err());

@@ -64,19 +64,19 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
 
 /// `(Dρ/Dt, L)` of soil particle `i` with the current velocities.
 #[inline]
-pub fn soil_continuity(v: &SoilView, cells: &CellList, i: usize) -> (Real, Mat3) {
-    let vi = v.f.vel[i];
+pub fn soil_continuity(f: &Fields, cells: &CellList, i: usize) -> (Real, Mat3) {
+    let vi = f.vel[i];
     let mut drho = 0.0;
     let mut l = Mat3::zeros();
-    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
-        let grad = v.f.kernel.grad(&xij, r);
-        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&grad);
-        let vj = match v.f.kind[j] {
-            Kind::Wall if !v.f.no_slip => return,
-            Kind::Wall => v.f.visc_vel[j],
-            _ => v.f.vel[j],
+    cells.for_each_neighbor(i, f.pos, |j, xij, r| {
+        let grad = f.kernel.grad(&xij, r);
+        drho += f.mass[j] * (vi - f.vel[j]).dot(&grad);
+        let vj = match f.kind[j] {
+            Kind::Wall if !f.no_slip => return,
+            Kind::Wall => f.visc_vel[j],
+            _ => f.vel[j],
         };
-        l += (vj - vi) * grad.transpose() * (v.f.mass[j] / v.f.rho[j]);
+        l += (vj - vi) * grad.transpose() * (f.mass[j] / f.rho[j]);
     });
     (drho, l)
 }
