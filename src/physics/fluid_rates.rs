@@ -71,8 +71,9 @@ pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
     let mut drho = 0.0;
     let mut diff = 0.0;
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
-        let grad = v.f.kernel.grad(&xij, r);
-        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&grad);
+        // ∇_i W_ij = x_ij F(r), so x_ij·∇_i W_ij / r² = F(r).
+        let f = v.f.kernel.dw_dr_over_r(r);
+        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&xij) * f;
         if diffusion && v.f.kind[j] == Kind::Medium && r > 0.0 {
             // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
             let hydro = if fourtakas {
@@ -81,7 +82,7 @@ pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
                 0.0
             };
             let rhoj = v.f.rho[j];
-            diff += -2.0 * (rhoj - rhoi - hydro) * xij.dot(&grad) / (r * r) * v.f.mass[j] / rhoj;
+            diff += -2.0 * (rhoj - rhoi - hydro) * f * v.f.mass[j] / rhoj;
         }
     });
     drho + w.delta * v.f.kernel.h * w.eos.c0 * diff
