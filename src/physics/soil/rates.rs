@@ -38,7 +38,8 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         pairs += 1;
         let rhoj = v.f.rho[j];
-        let mut t = si + v.stress[j] / (rhoj * rhoj);
+        // One division, not nine: σ_j / ρ_j² as σ_j (1/ρ_j²).
+        let mut t = si + v.stress[j] * (1.0 / (rhoj * rhoj));
         if v.f.kind[j] != Kind::Wall || v.f.no_slip {
             let vij = vi - v.f.visc_vel[j];
             let pi = monaghan_pi(
@@ -76,7 +77,7 @@ pub fn soil_continuity(f: &Fields, cells: &CellList, i: usize) -> (Real, Mat3) {
             Kind::Wall => f.visc_vel[j],
             _ => f.vel[j],
         };
-        l += (vj - vi) * grad.transpose() * (f.mass[j] / f.rho[j]);
+        l += ((vj - vi) * (f.mass[j] / f.rho[j])) * grad.transpose();
     });
     (drho, l)
 }
