@@ -1,5 +1,9 @@
-//! Embeds a fingerprint of the source code (FNV-1a over every file under `src/`, `Cargo.toml`
-//! and `Cargo.lock`), so that checkpoints and saved runs from other code are recognised.
+//! Embeds a fingerprint of the simulation code (FNV-1a over the files under `src/` that can
+//! change a run's outputs, `Cargo.toml` and `Cargo.lock`), so that checkpoints and saved runs
+//! from other code are recognised. Left out: the report and bench code and the command line
+//! (`src/report/`, `src/bench.rs`, `src/compare.rs`, `src/main.rs`), which render and drive
+//! runs but do not change them; plots made by a run's observers use `src/report/plot.rs`, so
+//! restyling a figure does not invalidate saved runs.
 
 use std::path::{Path, PathBuf};
 
@@ -19,6 +23,12 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
 fn main() {
     let mut all = vec![PathBuf::from("Cargo.toml"), PathBuf::from("Cargo.lock")];
     files(Path::new("src"), &mut all);
+    let excluded = |p: &PathBuf| {
+        let s = p.to_string_lossy().replace('\\', "/");
+        s.starts_with("src/report/")
+            || ["src/bench.rs", "src/compare.rs", "src/main.rs"].contains(&s.as_str())
+    };
+    all.retain(|p| !excluded(p));
     all.sort();
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in &all {

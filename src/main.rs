@@ -58,6 +58,25 @@ enum Command {
         #[arg(long, default_value = "reports/bench")]
         out: PathBuf,
     },
+    /// Regenerate every figure and table of the report into reports/ (index.md, index.html),
+    /// reusing saved runs whose parameters and code are unchanged.
+    Report {
+        /// Add the paper resolutions (much longer).
+        #[arg(long)]
+        paper: bool,
+        /// Run every simulation afresh.
+        #[arg(long)]
+        rerun: bool,
+        /// Output folder.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Only check that every run's parameters are valid, then list the runs.
+        #[arg(long)]
+        check: bool,
+        /// Run nothing: render from the runs already saved (missing ones are left out).
+        #[arg(long, conflicts_with = "rerun")]
+        render_only: bool,
+    },
     /// One measurement of `bench`, in its own process (prints one CSV row).
     #[command(hide = true)]
     BenchOne {
@@ -116,6 +135,41 @@ fn main() -> ExitCode {
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
         Command::Bench { sizes, steps, out } => {
             bench(&sizes, steps, cli.threads.unwrap_or(2), &out)
+        }
+        Command::Report {
+            paper,
+            rerun,
+            out,
+            check,
+            render_only,
+        } => {
+            let specs = sphpms::report::all_specs(paper);
+            if let Err(e) = sphpms::report::check_specs(&specs) {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+            if check {
+                for s in &specs {
+                    println!("{:<20} {:<40} {}", s.scenario, s.tag, s.command());
+                }
+                return ExitCode::SUCCESS;
+            }
+            let opts = sphpms::report::ReportOptions {
+                out,
+                paper,
+                rerun,
+                render_only,
+            };
+            match sphpms::report::report(&opts) {
+                Ok(index) => {
+                    println!("report written to {}", index.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
         }
         Command::BenchOne {
             scene,

@@ -22,7 +22,7 @@ impl Metric {
 }
 
 /// The timing block.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Timing {
     pub wall_s: f64,
     pub steps: u64,
@@ -35,7 +35,7 @@ pub struct Timing {
 }
 
 /// The whole summary.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Summary {
     pub scenario: String,
     pub description: String,

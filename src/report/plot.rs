@@ -2,6 +2,7 @@
 //! PNG and SVG. The font is DejaVu Sans, embedded from `assets/`.
 
 use image::ImageEncoder;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -12,6 +13,8 @@ use std::sync::Once;
 pub enum Style {
     Line,
     Markers,
+    /// Many small points (particles): thinned to one per 2 x 2 pixels before drawing.
+    Dots,
 }
 
 /// One labelled series of (x, y) points.
@@ -20,6 +23,8 @@ pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    /// Colour (RGB); `None`: the next of the palette.
+    pub color: Option<(u8, u8, u8)>,
 }
 
 impl Series {
@@ -28,6 +33,7 @@ impl Series {
             label: label.into(),
             points,
             style: Style::Line,
+            color: None,
         }
     }
     pub fn markers(label: &str, points: Vec<(f64, f64)>) -> Self {
@@ -35,7 +41,20 @@ impl Series {
             label: label.into(),
             points,
             style: Style::Markers,
+            color: None,
         }
+    }
+    pub fn dots(label: &str, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            style: Style::Dots,
+            color: None,
+        }
+    }
+    pub fn colored(mut self, rgb: (u8, u8, u8)) -> Self {
+        self.color = Some(rgb);
+        self
     }
 }
 
@@ -46,6 +65,27 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+}
+
+impl Panel {
+    pub fn new(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series,
+        }
+    }
+}
+
+/// How a panel's axes are scaled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axes {
+    Linear,
+    /// Logarithmic axes (non-positive values are left out).
+    LogLog,
+    /// Linear, with the same scale on both axes (particle pictures).
+    Equal,
 }
 
 const COLORS: [RGBColor; 10] = [
@@ -100,14 +140,26 @@ fn register_font() {
 
 /// Writes `<stem>.png` and `<stem>.svg` with the panels side by side, each atomically.
 pub fn write_figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
+    let with: Vec<(Panel, Axes)> = panels.iter().map(|p| (p.clone(), Axes::Linear)).collect();
+    write_grid(stem, &with, panels.len().max(1))
+}
+
+/// Like [`write_figure`], each panel with its axes, in rows of `columns`.
+pub fn write_grid(stem: &Path, panels: &[(Panel, Axes)], columns: usize) -> Result<(), String> {
     register_font();
-    let (w, h) = (640 * panels.len().max(1) as u32, 480);
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (w, h) = (
+        640 * columns.min(panels.len().max(1)) as u32,
+        480 * rows as u32,
+    );
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     draw(
         BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
         panels,
+        columns,
     )
     .map_err(|e| format!("{}: {e}", png.display()))?;
     let mut encoded = Vec::new();
@@ -119,17 +171,23 @@ pub fn write_figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
     draw(
         SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
         panels,
+        columns,
     )
     .map_err(|e| format!("{}: {e}", svg.display()))?;
     crate::io::atomic_write(&svg, text.as_bytes()).map_err(|e| format!("{}: {e}", svg.display()))
 }
 
-fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
+/// Whether a point can be drawn on the panel's axes.
+fn drawable(log: bool, (x, y): (f64, f64)) -> bool {
+    x.is_finite() && y.is_finite() && (!log || (x > 0.0 && y > 0.0))
+}
+
+fn bounds(panel: &Panel, log: bool) -> ((f64, f64), (f64, f64)) {
     let pts = panel
         .series
         .iter()
         .flat_map(|s| s.points.iter())
-        .filter(|(x, y)| x.is_finite() && y.is_finite());
+        .filter(|&&p| drawable(log, p));
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for &(x, y) in pts {
         x0 = x0.min(x);
@@ -138,7 +196,22 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
         y1 = y1.max(y);
     }
     if x0 > x1 {
-        return ((0.0, 1.0), (0.0, 1.0));
+        return if log {
+            ((1.0, 10.0), (1.0, 10.0))
+        } else {
+            ((0.0, 1.0), (0.0, 1.0))
+        };
+    }
+    if log {
+        // A factor of 1.3 of room on each side (a decade if the data is a single value).
+        let pad = |a: f64, b: f64| {
+            if b > a {
+                (a / 1.3, b * 1.3)
+            } else {
+                (a / 10.0, a * 10.0)
+            }
+        };
+        return (pad(x0, x1), pad(y0, y1));
     }
     // A flat series (e.g. a tilt that stays exactly 0) gets a visible range: half its value,
     // or ±1 around zero, instead of a range of 1e-12 whose tick labels all read "0.0".
@@ -157,62 +230,134 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
-    panels: &[Panel],
+    panels: &[(Panel, Axes)],
+    columns: usize,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let areas = root.split_evenly((1, panels.len().max(1)));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
-        let ((x0, x1), (y0, y1)) = bounds(panel);
-        let mut chart = ChartBuilder::on(area)
+    let rows = panels.len().div_ceil(columns).max(1);
+    let areas = root.split_evenly((rows, columns.min(panels.len().max(1))));
+    for ((panel, axes), area) in panels.iter().zip(areas.iter()) {
+        let log = *axes == Axes::LogLog;
+        let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(panel, log);
+        if *axes == Axes::Equal {
+            // Widen one range so that a metre is as long on both axes (plot area ~ 540 x 390).
+            let (sx, sy) = ((x1 - x0) / 540.0, (y1 - y0) / 390.0);
+            if sx > sy {
+                let c = 0.5 * (y0 + y1);
+                (y0, y1) = (c - 195.0 * sx, c + 195.0 * sx);
+            } else {
+                let c = 0.5 * (x0 + x1);
+                (x0, x1) = (c - 270.0 * sy, c + 270.0 * sy);
+            }
+        }
+        let mut builder = ChartBuilder::on(area);
+        builder
             .caption(&panel.title, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc(&panel.x_label)
-            .y_desc(&panel.y_label)
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (k, s) in panel.series.iter().enumerate() {
-            let color = COLORS[k % COLORS.len()];
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .collect();
-            match s.style {
-                Style::Line => chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(&s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    }),
-                Style::Markers => chart
-                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
-                    .map_err(|e| e.to_string())?
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled())),
-            };
+            .y_label_area_size(70);
+        if log {
+            let chart = builder
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(|e| e.to_string())?;
+            fill(chart, panel, log, (x0, x1), (y0, y1))?;
+        } else {
+            let chart = builder
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(|e| e.to_string())?;
+            fill(chart, panel, log, (x0, x1), (y0, y1))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .position(legend_corner(panel, (x0, x1), (y0, y1)))
-            .draw()
-            .map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// Thins a particle cloud to one point per cell of a 270 x 195 grid over the axes (about
+/// 2 x 2 pixels), keeping the first point of each cell.
+fn thin(points: &[(f64, f64)], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<(f64, f64)> {
+    let (nx, ny) = (270usize, 195usize);
+    let mut seen = vec![false; nx * ny];
+    let mut out = Vec::new();
+    for &(x, y) in points {
+        let i = ((x - x0) / (x1 - x0) * nx as f64).floor();
+        let j = ((y - y0) / (y1 - y0) * ny as f64).floor();
+        if !(0.0..nx as f64).contains(&i) || !(0.0..ny as f64).contains(&j) {
+            continue;
+        }
+        let k = j as usize * nx + i as usize;
+        if !seen[k] {
+            seen[k] = true;
+            out.push((x, y));
+        }
+    }
+    out
+}
+
+fn fill<'a, DB: DrawingBackend + 'a, X, Y>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    panel: &Panel,
+    log: bool,
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (k, s) in panel.series.iter().enumerate() {
+        let color = s
+            .color
+            .map(|(r, g, b)| RGBColor(r, g, b))
+            .unwrap_or(COLORS[k % COLORS.len()]);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|&p| drawable(log, p))
+            .collect();
+        match s.style {
+            Style::Line => chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(&s.label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                }),
+            Style::Markers => chart
+                .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+                .map_err(|e| e.to_string())?
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled())),
+            Style::Dots => chart
+                .draw_series(
+                    thin(&pts, xr, yr)
+                        .into_iter()
+                        .map(|p| Circle::new(p, 2, color.filled())),
+                )
+                .map_err(|e| e.to_string())?
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled())),
+        };
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(legend_corner(panel, xr, yr))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(())
 }

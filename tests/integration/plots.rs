@@ -27,3 +27,84 @@ fn lines_and_markers_render_to_png_and_svg() {
     let svg = std::fs::read_to_string(dir.join("two_panels.svg")).unwrap();
     assert!(svg.contains("time (s)") && svg.contains("markers"));
 }
+
+/// Every figure and table type of the report, rendered from one tiny run (a resting body for
+/// a few steps, relabelled as the impact and variant runs the figures expect), then the page.
+#[test]
+fn every_report_figure_renders_from_a_tiny_run() {
+    use sphpms::report::plan::{Case, Study};
+    use sphpms::report::{page, render, runs};
+    let root = temp_dir("report-tiny");
+    let spec = runs::RunSpec::new(
+        "resting-body",
+        "tiny",
+        &[
+            "numerics.spacing=0.15".into(),
+            "blocks.0.max=[0.6,0.45,2.5]".into(),
+            "bodies.0.center=[0.0,0.6,1.0]".into(),
+            "numerics.end_time=0.06".into(),
+            "numerics.output_interval=0.01".into(),
+            "numerics.snapshot_interval=0.02".into(),
+            "bodies.0.drift_window=[0.0,0.06]".into(),
+        ],
+    );
+    let run = runs::ensure(&root.join("runs"), &spec, false).unwrap();
+    assert!(run.fresh && run.completed());
+    // A second call reads the run back instead of running it.
+    assert!(
+        !runs::ensure(&root.join("runs"), &spec, false)
+            .unwrap()
+            .fresh
+    );
+    let mut impact = run.clone();
+    impact.spec.scenario = "impact-x1.2".into();
+    impact.spec.tag = "recommended-tiny".into();
+    let figures = root.join("figures");
+    std::fs::create_dir_all(&figures).unwrap();
+    let study = Study {
+        scenario: "resting-body",
+        error_metric: "body_drift_rate_abs",
+        error_label: "|drift| (m/s)",
+        methods: vec![("PMS paper".into(), vec![(0.15, spec.clone())])],
+    };
+    let case = Case {
+        group: "tiny",
+        label: "case".into(),
+        spec: spec.clone(),
+    };
+    let all = vec![run.clone(), impact.clone()];
+    let items = [
+        render::fig2(&figures, &[impact.clone()]).unwrap(),
+        render::fig3(&figures, &[impact]).unwrap(),
+        render::fig4(&figures, std::slice::from_ref(&run)).unwrap(),
+        render::study(&figures, &study, &all).unwrap(),
+        render::stability(&figures, &[case], &all).unwrap(),
+        render::performance(&figures, std::slice::from_ref(&study), &all).unwrap(),
+    ];
+    for (k, list) in items.iter().enumerate() {
+        assert!(!list.is_empty(), "renderer {k} gave nothing");
+    }
+    for stem in [
+        "fig2_impact-x1_2",
+        "fig3_impact-x1_2",
+        "fig4_resting_body_variants",
+        "error_vs_time_resting-body",
+        "performance_scaling",
+    ] {
+        for ext in ["png", "svg"] {
+            let f = figures.join(format!("{stem}.{ext}"));
+            let len = std::fs::metadata(&f).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 1000, "{} only {len} bytes", f.display());
+        }
+    }
+    let sections: Vec<(String, Vec<page::Item>)> =
+        vec![("all".into(), items.into_iter().flatten().collect())];
+    let index = page::write(&root, "tiny report", &sections).unwrap();
+    let md = std::fs::read_to_string(index).unwrap();
+    let html = std::fs::read_to_string(root.join("index.html")).unwrap();
+    assert!(md.contains("figures/fig2_impact-x1_2.png") && md.contains("Remake"));
+    assert!(
+        html.contains("<img src=\"figures/fig4_resting_body_variants.png\"")
+            && html.contains("background:")
+    );
+}

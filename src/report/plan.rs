@@ -1,0 +1,300 @@
+//! What the report runs: the seed's figures, the resolution series of the error-against-run-time
+//! study and the stability matrix, each as a list of [`RunSpec`]s. `paper` adds the finer
+//! resolutions (the seed's Δd = 0.05 m for the bodies).
+
+use super::runs::RunSpec;
+use crate::rigid::variants::ALL;
+
+fn s(k: &str, v: impl std::fmt::Display) -> String {
+    format!("{k}={v}")
+}
+
+/// Δd-dependent geometry of the resting body: bed surface and body centre on the lattice.
+fn resting_body(variant: &str, dx: f64) -> RunSpec {
+    // Rounded so that the overrides read well (0.45, not 0.44999999999999996).
+    let top = ((0.5 / dx).round() * dx * 1e6).round() / 1e6;
+    let centre = ((top + 0.15) * 1e6).round() / 1e6;
+    RunSpec::new(
+        "resting-body",
+        &format!("{variant}-dd{dx}"),
+        &[
+            s("numerics.spacing", dx),
+            s("blocks.0.max", format!("[0.6,{top},2.5]")),
+            s("bodies.0.center", format!("[0.0,{centre},1.0]")),
+            format!("variant={variant}"),
+        ],
+    )
+}
+
+/// Spacing of the bodies' scenes.
+pub fn body_spacing(paper: bool) -> f64 {
+    if paper {
+        0.05
+    } else {
+        0.1
+    }
+}
+
+/// Fig. 2 and 3: the impacts (recommended variant: `paper` stops before the body comes to
+/// rest, see README; its x = 1.2 m run is drawn for comparison).
+pub fn impacts(paper: bool) -> Vec<RunSpec> {
+    let dx = body_spacing(paper);
+    let mut v = Vec::new();
+    for (name, variants) in [
+        ("impact-x0", &["recommended"][..]),
+        ("impact-x1.2", &["recommended", "paper"][..]),
+    ] {
+        for var in variants {
+            v.push(RunSpec::new(
+                name,
+                &format!("{var}-dd{dx}"),
+                &[s("numerics.spacing", dx), format!("variant={var}")],
+            ));
+        }
+    }
+    v
+}
+
+/// Fig. 4: the resting body under every PMS variant.
+pub fn variants(paper: bool) -> Vec<RunSpec> {
+    ALL.iter()
+        .map(|v| resting_body(v.name, body_spacing(paper)))
+        .collect()
+}
+
+/// One study of error against run time: a scenario at several resolutions, for each method.
+pub struct Study {
+    pub scenario: &'static str,
+    /// Metric that is the error, and how to read it.
+    pub error_metric: &'static str,
+    pub error_label: &'static str,
+    /// (method label, runs from coarse to fine with their spacing).
+    pub methods: Vec<(String, Vec<(f64, RunSpec)>)>,
+}
+
+/// A slab periodic along z whose thickness is 8 spacings.
+fn slab(dx: f64, boxes: &[(&str, [f64; 2])]) -> Vec<String> {
+    let mut v = vec![s("numerics.spacing", dx)];
+    for (key, xy) in boxes {
+        v.push(s(key, format!("[{},{},{}]", xy[0], xy[1], 8.0 * dx)));
+    }
+    v
+}
+
+pub fn studies(paper: bool) -> Vec<Study> {
+    let hydro: Vec<f64> = if paper {
+        vec![1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0, 1.0 / 140.0]
+    } else {
+        vec![1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0]
+    };
+    let dam: Vec<f64> = if paper {
+        vec![5.0, 7.0, 10.0, 20.0]
+    } else {
+        vec![5.0, 7.0, 10.0]
+    };
+    let soil: Vec<f64> = if paper {
+        vec![0.02, 0.01, 1.0 / 150.0, 0.005]
+    } else {
+        vec![0.02, 0.01, 1.0 / 150.0]
+    };
+    let body: Vec<f64> = if paper {
+        vec![0.15, 0.1, 0.075, 0.05]
+    } else {
+        vec![0.15, 0.1, 0.075]
+    };
+    let a = 0.05715;
+    vec![
+        Study {
+            scenario: "hydrostatic-column",
+            error_metric: "pressure_l2_error",
+            error_label: "pressure L2 error (-)",
+            methods: [1.2, 1.5]
+                .iter()
+                .map(|&hf| {
+                    let runs = hydro
+                        .iter()
+                        .map(|&dx| {
+                            let mut sets = slab(
+                                dx,
+                                &[
+                                    ("domain.max", [0.3, 0.7]),
+                                    ("blocks.0.max", [0.2, 0.5]),
+                                    ("walls.0.max", [0.2, 0.6]),
+                                ],
+                            );
+                            sets.push(s("numerics.h_factor", hf));
+                            sets.push("domain.min=[-0.1,-0.1,0.0]".into());
+                            (
+                                dx,
+                                RunSpec::new(
+                                    "hydrostatic-column",
+                                    &format!("h{hf}-dd{dx:.5}"),
+                                    &sets,
+                                ),
+                            )
+                        })
+                        .collect();
+                    (format!("h = {hf} dd"), runs)
+                })
+                .collect(),
+        },
+        Study {
+            scenario: "dam-break",
+            error_metric: "front_rms_rel_error",
+            error_label: "front RMS relative error (-)",
+            methods: ["fourtakas", "none"]
+                .iter()
+                .map(|&diff| {
+                    let runs = dam
+                        .iter()
+                        .map(|&n| {
+                            let dx = a / n;
+                            let mut sets = slab(
+                                dx,
+                                &[
+                                    ("domain.max", [0.52, 0.40]),
+                                    ("blocks.0.max", [a, 2.0 * a]),
+                                    ("walls.0.max", [8.0 * a, 0.2]),
+                                ],
+                            );
+                            sets.push("domain.min=[-0.05,-0.05,0.0]".into());
+                            sets.push(s("materials.0.diffusion", format!("\"{diff}\"")));
+                            (
+                                dx,
+                                RunSpec::new("dam-break", &format!("{diff}-a{n}"), &sets),
+                            )
+                        })
+                        .collect();
+                    (format!("diffusion {diff}"), runs)
+                })
+                .collect(),
+        },
+        Study {
+            scenario: "soil-collapse",
+            error_metric: "surface_rms_distance",
+            error_label: "final surface RMS distance (m)",
+            methods: ["plane-strain", "compression-cone"]
+                .iter()
+                .map(|&fit| {
+                    let runs = soil
+                        .iter()
+                        .map(|&dx| {
+                            let mut sets = slab(
+                                dx,
+                                &[
+                                    ("domain.max", [0.7, 0.2]),
+                                    ("blocks.0.max", [0.2, 0.1]),
+                                    ("walls.0.max", [0.6, 0.15]),
+                                ],
+                            );
+                            sets.push("domain.min=[-0.08,-0.08,0.0]".into());
+                            sets.push(s("materials.0.dp_fit", format!("\"{fit}\"")));
+                            (
+                                dx,
+                                RunSpec::new("soil-collapse", &format!("{fit}-dd{dx:.5}"), &sets),
+                            )
+                        })
+                        .collect();
+                    (format!("DP fit {fit}"), runs)
+                })
+                .collect(),
+        },
+        Study {
+            scenario: "resting-body",
+            error_metric: "body_drift_rate_abs",
+            error_label: "|sinking drift rate| (m/s)",
+            methods: ["paper", "recommended"]
+                .iter()
+                .map(|&var| {
+                    let runs = body.iter().map(|&dx| (dx, resting_body(var, dx))).collect();
+                    (format!("PMS {var}"), runs)
+                })
+                .collect(),
+        },
+    ]
+}
+
+/// One cell of the stability matrix.
+pub struct Case {
+    pub group: &'static str,
+    pub label: String,
+    pub spec: RunSpec,
+}
+
+/// The stability matrix: stiff and extreme cases, each for a short simulated time.
+pub fn stability() -> Vec<Case> {
+    let collapse = |tag: String, extra: Vec<String>| {
+        let mut sets = slab(
+            0.01,
+            &[
+                ("domain.max", [0.7, 0.2]),
+                ("blocks.0.max", [0.2, 0.1]),
+                ("walls.0.max", [0.6, 0.15]),
+            ],
+        );
+        sets.push("domain.min=[-0.08,-0.08,0.0]".into());
+        sets.push("numerics.end_time=0.05".into());
+        sets.push("numerics.output_interval=0.005".into());
+        sets.push("numerics.snapshot_interval=0".into());
+        sets.extend(extra);
+        RunSpec::new("soil-collapse", &format!("stability-{tag}"), &sets)
+    };
+    let mut v = Vec::new();
+    for e in [1e5, 1e6, 1e7, 1e8, 1e9] {
+        v.push(Case {
+            group: "soil Young's modulus (soil-collapse, dd 1 cm, 0.05 s)",
+            label: format!("E = {e:.0e} Pa"),
+            spec: collapse(format!("E{e:.0e}"), vec![s("materials.0.young_modulus", e)]),
+        });
+    }
+    for cfl in [0.05, 0.1, 0.2, 0.5, 1.0] {
+        v.push(Case {
+            group: "CFL number (soil-collapse, dd 1 cm, 0.05 s)",
+            label: format!("CFL = {cfl}"),
+            spec: collapse(format!("cfl{cfl}"), vec![s("numerics.cfl", cfl)]),
+        });
+    }
+    for c in [0.0, 1e3, 1e4, 1e5] {
+        v.push(Case {
+            group: "cohesion (soil-collapse, dd 1 cm, 0.05 s; artificial stress on if cohesive)",
+            label: format!("C = {c:.0e} Pa"),
+            spec: collapse(format!("C{c:.0e}"), vec![s("materials.0.cohesion", c)]),
+        });
+    }
+    let body = |tag: String, variant: &str, extra: Vec<String>| {
+        let mut spec = resting_body(variant, 0.15);
+        spec.tag = format!("stability-{tag}-{variant}");
+        spec.sets.push("numerics.end_time=0.5".into());
+        spec.sets.push("numerics.snapshot_interval=0".into());
+        spec.sets.push("bodies.0.drift_window=[0.0,0.5]".into());
+        spec.sets.extend(extra);
+        spec
+    };
+    for ratio in [0.1, 0.5, 1.0, 2.0, 10.0] {
+        for variant in ["paper", "recommended"] {
+            v.push(Case {
+                group: "body-to-soil density ratio (resting-body, dd 0.15 m, 0.5 s)",
+                label: format!("{ratio} ({variant})"),
+                spec: body(
+                    format!("rho{ratio}"),
+                    variant,
+                    vec![s("bodies.0.density", 1800.0 * ratio)],
+                ),
+            });
+        }
+    }
+    for speed in [10.0, 30.0] {
+        for variant in ["paper", "recommended"] {
+            v.push(Case {
+                group: "high-speed impact (body dropped into the bed, dd 0.15 m, 0.5 s)",
+                label: format!("{speed} m/s ({variant})"),
+                spec: body(
+                    format!("v{speed}"),
+                    variant,
+                    vec![s("bodies.0.velocity", format!("[0.0,-{speed},0.0]"))],
+                ),
+            });
+        }
+    }
+    v
+}

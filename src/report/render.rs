@@ -1,0 +1,506 @@
+//! The report's figures and tables, drawn from saved runs. Each returns the sections of the
+//! page it fills (`page::Item`s with captions).
+
+use super::page::Item;
+use super::plan::{Case, Study};
+use super::plot::{write_grid, Axes, Panel, Series};
+use super::runs::SavedRun;
+use super::snapshots;
+use std::fmt::Write as _;
+use std::path::Path;
+
+const REMAKE: &str = "cargo run --release -- report";
+
+/// `scenario, Δd, variant` of a run, for captions.
+fn what(r: &SavedRun) -> String {
+    let p = &r.summary.parameters;
+    let dx = p["numerics"]["spacing"].as_f64().unwrap_or(f64::NAN);
+    let variant = p["bodies"][0]["variant"].as_str().unwrap_or("");
+    let mut s = format!("`{}` at Δd = {dx:.4} m", r.spec.scenario);
+    if !variant.is_empty() {
+        s += &format!(", PMS variant `{variant}`");
+    }
+    s
+}
+
+/// A caption: the text, the code version, the command that remakes the figure and (for a
+/// few runs) the commands of its runs.
+fn caption(runs: &[&SavedRun], text: &str) -> String {
+    let version = runs
+        .first()
+        .map(|r| r.summary.version.clone())
+        .unwrap_or_else(crate::version::code_version);
+    let mut c = format!("{text} Code version {version}. Remake: `{REMAKE}`.");
+    if !runs.is_empty() && runs.len() <= 3 {
+        c += " The runs by hand:";
+        for r in runs {
+            let _ = write!(c, " `{}`;", r.spec.command());
+        }
+        c.pop();
+        c += ".";
+    } else if !runs.is_empty() {
+        c += &format!(" Its {} runs are kept under `reports/runs/` (each folder has the run's summary.json with all parameters).", runs.len());
+    }
+    c
+}
+
+fn find<'a>(runs: &'a [SavedRun], scenario: &str, tag_start: &str) -> Option<&'a SavedRun> {
+    runs.iter()
+        .find(|r| r.spec.scenario == scenario && r.spec.tag.starts_with(tag_start))
+}
+
+/// Fig. 2: particles of each impact at four times, from the side (x-y) and from above (x-z).
+pub fn fig2(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let mut items = Vec::new();
+    for name in ["impact-x0", "impact-x1.2"] {
+        let Some(r) = find(runs, name, "recommended") else {
+            continue;
+        };
+        let snaps = snapshots::index(&r.dir);
+        if snaps.is_empty() {
+            continue;
+        }
+        let t_end = snaps.last().map(|s| s.0).unwrap_or(0.0);
+        let mut picks: Vec<(f64, String)> = Vec::new();
+        for target in [0.0, 0.25 * t_end, 0.5 * t_end, t_end] {
+            if let Some(s) = snaps
+                .iter()
+                .min_by(|a, b| (a.0 - target).abs().total_cmp(&(b.0 - target).abs()))
+            {
+                if !picks.iter().any(|p| p.1 == s.1) {
+                    picks.push(s.clone());
+                }
+            }
+        }
+        let mut side = Vec::new();
+        let mut top = Vec::new();
+        for (t, file) in &picks {
+            let (pos, kind) = snapshots::read(&r.dir.join(file))?;
+            let view = |a: usize, b: usize, skip_floor: bool| {
+                let pick = |k: u8| {
+                    pos.iter()
+                        .zip(&kind)
+                        .filter(|(x, &kk)| kk == k && !(skip_floor && k == 1 && x[1] < 0.0))
+                        .map(|(x, _)| (x[a], x[b]))
+                        .collect::<Vec<_>>()
+                };
+                vec![
+                    Series::dots("wall", pick(1)).colored((150, 150, 150)),
+                    Series::dots("soil", pick(0)).colored((196, 150, 90)),
+                    Series::dots("body", pick(2)).colored((200, 30, 30)),
+                ]
+            };
+            side.push((
+                Panel::new(
+                    &format!("side, t = {t:.2} s"),
+                    "x (m)",
+                    "y (m)",
+                    view(0, 1, false),
+                ),
+                Axes::Equal,
+            ));
+            top.push((
+                Panel::new(
+                    &format!("from above, t = {t:.2} s"),
+                    "x (m)",
+                    "z (m)",
+                    view(0, 2, true),
+                ),
+                Axes::Equal,
+            ));
+        }
+        let cols = side.len();
+        side.extend(top);
+        let stem = out.join(format!("fig2_{}", name.replace('.', "_")));
+        write_grid(&stem, &side, cols)?;
+        items.push(Item::figure(
+            &format!("Fig. 2 — {name}: deformation"),
+            &stem,
+            &caption(&[r], &format!("Particles of {} coloured by material (soil, body, wall), from the side (top row) and from above (bottom row, the floor left out) at {} times; each picture thinned to one particle per 2 × 2 pixels.", what(r), picks.len())),
+        ));
+    }
+    Ok(items)
+}
+
+/// Fig. 3: the body's centre displacement against time, contact time marked.
+pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let mut items = Vec::new();
+    for name in ["impact-x1.2", "impact-x0"] {
+        let chosen: Vec<&SavedRun> = runs.iter().filter(|r| r.spec.scenario == name).collect();
+        if chosen.is_empty() {
+            continue;
+        }
+        let mut panels = Vec::new();
+        for r in &chosen {
+            let t = r.column("time_s").unwrap_or_default();
+            let mut series = Vec::new();
+            let (mut lo, mut hi) = (0.0f64, 0.0f64);
+            for c in ["dx", "dy", "dz"] {
+                let v = r.column(&format!("body_{c}_m")).unwrap_or_default();
+                lo = v.iter().copied().fold(lo, f64::min);
+                hi = v.iter().copied().fold(hi, f64::max);
+                series.push(Series::line(
+                    &format!("{c} (m)"),
+                    t.iter().copied().zip(v).collect(),
+                ));
+            }
+            let tc = r.metric("body_contact_time");
+            if tc.is_finite() {
+                series.push(Series::line(
+                    &format!("contact, t = {tc:.2} s"),
+                    vec![(tc, lo), (tc, hi)],
+                ));
+            }
+            let variant = r.summary.parameters["bodies"][0]["variant"]
+                .as_str()
+                .unwrap_or("");
+            let status = if r.completed() {
+                String::new()
+            } else {
+                " (stopped early)".into()
+            };
+            panels.push((
+                Panel::new(
+                    &format!("{name}, {variant}{status}"),
+                    "time (s)",
+                    "centre displacement (m)",
+                    series,
+                ),
+                Axes::Linear,
+            ));
+        }
+        let stem = out.join(format!("fig3_{}", name.replace('.', "_")));
+        let n = panels.len();
+        write_grid(&stem, &panels, n)?;
+        items.push(Item::figure(
+            &format!("Fig. 3 — {name}: body displacement"),
+            &stem,
+            &caption(&chosen, "Displacement dx, dy, dz of the body's mass centre from its initial position against time; the vertical line marks the first contact of the soil with the body. A run marked \"stopped early\" ended at a blow-up check (see its summary)."),
+        ));
+    }
+    Ok(items)
+}
+
+/// Fig. 4: the resting body's vertical displacement under every PMS variant.
+pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let chosen: Vec<&SavedRun> = runs.iter().collect();
+    let mut series = Vec::new();
+    let mut table = String::from("| variant | drift rate (m/s) | R² | settlement (m) | status |\n| --- | --- | --- | --- | --- |\n");
+    for r in &chosen {
+        let variant = r.summary.parameters["bodies"][0]["variant"]
+            .as_str()
+            .unwrap_or("?")
+            .to_string();
+        let rate = r.metric("body_drift_rate");
+        let t = r.column("time_s").unwrap_or_default();
+        let dy = r.column("body_dy_m").unwrap_or_default();
+        series.push(Series::line(
+            &format!("{variant} ({rate:.2e} m/s)"),
+            t.into_iter().zip(dy).collect(),
+        ));
+        let _ = writeln!(
+            table,
+            "| {variant} | {rate:.3e} | {:.4} | {:.3e} | {} |",
+            r.metric("body_drift_r2"),
+            r.metric("body_settlement"),
+            r.summary.status
+        );
+    }
+    let stem = out.join("fig4_resting_body_variants");
+    write_grid(
+        &stem,
+        &[(
+            Panel::new(
+                "resting body: vertical displacement",
+                "time (s)",
+                "dy (m)",
+                series,
+            ),
+            Axes::Linear,
+        )],
+        1,
+    )?;
+    let window = chosen
+        .first()
+        .map(|r| r.summary.parameters["bodies"][0]["drift_window"].to_string())
+        .unwrap_or_default();
+    Ok(vec![
+        Item::figure(
+            "Fig. 4 — resting body under every PMS variant",
+            &stem,
+            &caption(&chosen, &format!("Vertical displacement dy of the body's mass centre against time, one line per PMS variant; the legend gives the drift rate, the slope of a least-squares line through dy(t) over {window} s. {}.", chosen.first().map(|r| what(r)).unwrap_or_default())),
+        ),
+        Item::table("Drift rate by variant", &table),
+    ])
+}
+
+fn slope(xs: &[f64], ys: &[f64]) -> f64 {
+    let pts: Vec<(f64, f64)> = xs
+        .iter()
+        .zip(ys)
+        .filter(|(x, y)| **x > 0.0 && **y > 0.0 && x.is_finite() && y.is_finite())
+        .map(|(x, y)| (x.ln(), y.ln()))
+        .collect();
+    if pts.len() < 2 {
+        return f64::NAN;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+fn error_of(r: &SavedRun, metric: &str) -> f64 {
+    match metric.strip_suffix("_abs") {
+        Some(m) => r.metric(m).abs(),
+        None => r.metric(metric),
+    }
+}
+
+/// Error against run time (and against Δd) for one study, with the observed orders.
+pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let get = |spec: &super::runs::RunSpec| {
+        runs.iter()
+            .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
+    };
+    let mut csv = String::from("method,spacing_m,particles,wall_s,error,status\n");
+    let mut table = String::from("| method | Δd (m) | particles | wall (s) | error | order in Δd | order in wall time |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    let (mut by_wall, mut by_dx) = (Vec::new(), Vec::new());
+    let mut used = Vec::new();
+    for (method, list) in &st.methods {
+        let mut pts = Vec::new();
+        for (dx, spec) in list {
+            let Some(r) = get(spec) else { continue };
+            used.push(r);
+            let e = error_of(r, st.error_metric);
+            let t = &r.summary.timing;
+            let _ = writeln!(
+                csv,
+                "{method},{dx},{},{},{e},{}",
+                t.particles,
+                t.wall_s,
+                r.summary.status.replace(',', ";")
+            );
+            pts.push((*dx, t.particles, t.wall_s, e));
+        }
+        let dxs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+        let walls: Vec<f64> = pts.iter().map(|p| p.2).collect();
+        let errs: Vec<f64> = pts.iter().map(|p| p.3).collect();
+        let (p_dx, p_wall) = (slope(&dxs, &errs), slope(&walls, &errs));
+        for (k, p) in pts.iter().enumerate() {
+            let orders = if k == 0 {
+                format!("{p_dx:.2} | {p_wall:.2}")
+            } else {
+                " | ".into()
+            };
+            let _ = writeln!(
+                table,
+                "| {} | {:.4} | {} | {:.1} | {:.3e} | {orders} |",
+                if k == 0 { method.as_str() } else { "" },
+                p.0,
+                p.1,
+                p.2,
+                p.3
+            );
+        }
+        by_wall.push(Series::line(
+            method,
+            pts.iter().map(|p| (p.2, p.3)).collect(),
+        ));
+        by_dx.push(Series::line(
+            method,
+            pts.iter().map(|p| (p.0, p.3)).collect(),
+        ));
+    }
+    let stem = out.join(format!("error_vs_time_{}", st.scenario));
+    crate::io::atomic_write(&stem.with_extension("csv"), csv.as_bytes())
+        .map_err(|e| e.to_string())?;
+    write_grid(
+        &stem,
+        &[
+            (
+                Panel::new(
+                    &format!("{}: error against run time", st.scenario),
+                    "wall time (s)",
+                    st.error_label,
+                    by_wall,
+                ),
+                Axes::LogLog,
+            ),
+            (
+                Panel::new(
+                    &format!("{}: error against resolution", st.scenario),
+                    "spacing Δd (m)",
+                    st.error_label,
+                    by_dx,
+                ),
+                Axes::LogLog,
+            ),
+        ],
+        2,
+    )?;
+    Ok(vec![
+        Item::figure(
+            &format!("Error against run time — {}", st.scenario),
+            &stem,
+            &caption(&used, &format!("{} of `{}` against the wall time of the run (2 threads) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
+        ),
+        Item::table(&format!("Convergence — {}", st.scenario), &table),
+    ])
+}
+
+/// How a stability case ended.
+pub fn classify(r: &SavedRun) -> (&'static str, String) {
+    let rise = r.metric("energy_rise_max");
+    if r.summary.status.starts_with("stopped") {
+        (
+            "stopped",
+            r.summary.status.trim_start_matches("stopped: ").to_string(),
+        )
+    } else if rise.is_nan() || rise > 0.01 {
+        (
+            "unstable",
+            format!(
+                "not caught: energy rose by {:.1} % of the energy scale",
+                100.0 * rise
+            ),
+        )
+    } else {
+        (
+            "stable",
+            format!(
+                "energy rise {:.2} %, change {:.1} %",
+                100.0 * rise,
+                100.0 * r.metric("energy_change")
+            ),
+        )
+    }
+}
+
+/// The stability matrix as a coloured table.
+pub fn stability(out: &Path, cases: &[Case], runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let mut csv = String::from("group,case,class,diagnostic\n");
+    let mut md =
+        String::from("| group | case | result | diagnostic |\n| --- | --- | --- | --- |\n");
+    let mut html = String::from("<table class=\"stability\"><tr><th>group</th><th>case</th><th>result</th><th>diagnostic</th></tr>\n");
+    let mut used = Vec::new();
+    for c in cases {
+        let Some(r) = runs
+            .iter()
+            .find(|r| r.spec.scenario == c.spec.scenario && r.spec.sets == c.spec.sets)
+        else {
+            continue;
+        };
+        used.push(r);
+        let (class, diag) = classify(r);
+        let _ = writeln!(
+            csv,
+            "{},{},{class},{}",
+            c.group.replace(',', ";"),
+            c.label,
+            diag.replace(',', ";")
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | **{class}** | {} |",
+            c.group,
+            c.label,
+            diag.replace('|', "/")
+        );
+        let colour = match class {
+            "stable" => "#c8e6c9",
+            "stopped" => "#fff3b0",
+            _ => "#f8bbbb",
+        };
+        let _ = writeln!(html, "<tr><td>{}</td><td>{}</td><td style=\"background:{colour}\"><b>{class}</b></td><td>{}</td></tr>", c.group, c.label, diag);
+    }
+    html.push_str("</table>\n");
+    crate::io::atomic_write(&out.join("stability.csv"), csv.as_bytes())
+        .map_err(|e| e.to_string())?;
+    let note = caption(&used, "Each case runs a short simulated time. **stable**: completed, mechanical energy never rose more than 1 % of the energy scale (moving mass × |g| × height) above its start; **stopped**: a blow-up check fired (which, when and where is given); **unstable**: completed but the energy rose more than that — an instability no check caught (a bug to fix). Data: `stability.csv`.");
+    Ok(vec![Item::html_table(
+        "Stability matrix",
+        &md,
+        &html,
+        &note,
+    )])
+}
+
+/// Speed of every run and run time against particle count.
+pub fn performance(out: &Path, studies: &[Study], runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    let mut table = String::from("| scenario | run | particles | steps | wall (s) | M particle-steps/s | M interactions/s | wall s per simulated s |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut csv = String::from("scenario,run,particles,steps,wall_s,particle_steps_per_s,interactions_per_s,wall_s_per_simulated_s\n");
+    let mut seen = Vec::new();
+    for r in runs {
+        if seen.contains(&r.dir) {
+            continue;
+        }
+        seen.push(r.dir.clone());
+        let t = &r.summary.timing;
+        let _ = writeln!(
+            table,
+            "| {} | {} | {} | {} | {:.1} | {:.3} | {:.1} | {:.1} |",
+            r.spec.scenario,
+            r.spec.tag,
+            t.particles,
+            t.steps,
+            t.wall_s,
+            t.particle_steps_per_s / 1e6,
+            t.interactions_per_s / 1e6,
+            t.wall_s_per_simulated_s
+        );
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{}",
+            r.spec.scenario,
+            r.spec.tag,
+            t.particles,
+            t.steps,
+            t.wall_s,
+            t.particle_steps_per_s,
+            t.interactions_per_s,
+            t.wall_s_per_simulated_s
+        );
+    }
+    let mut series = Vec::new();
+    for st in studies {
+        if let Some((method, list)) = st.methods.first() {
+            let pts: Vec<(f64, f64)> = list
+                .iter()
+                .filter_map(|(_, spec)| {
+                    runs.iter()
+                        .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
+                })
+                .map(|r| {
+                    let t = &r.summary.timing;
+                    (t.particles as f64, t.wall_s / t.steps.max(1) as f64)
+                })
+                .collect();
+            series.push(Series::line(&format!("{} ({method})", st.scenario), pts));
+        }
+    }
+    let stem = out.join("performance_scaling");
+    crate::io::atomic_write(&out.join("performance.csv"), csv.as_bytes())
+        .map_err(|e| e.to_string())?;
+    write_grid(
+        &stem,
+        &[(
+            Panel::new(
+                "run time per step against particle count",
+                "particles",
+                "wall time per step (s)",
+                series,
+            ),
+            Axes::LogLog,
+        )],
+        1,
+    )?;
+    Ok(vec![
+        Item::figure("Performance — run time against particle count", &stem, &caption(&[], "Wall time per step (2 threads) against the number of particles for the resolution series of each validation scenario (first method of each). Linear cost is a line of slope 1. Data: `performance.csv`; the speed of a step on larger scenes is measured by `cargo run --release -- bench`.")),
+        Item::table("Speed of every run of the report", &table),
+    ])
+}
