@@ -77,6 +77,16 @@ enum Command {
         #[arg(long, conflicts_with = "rerun")]
         render_only: bool,
     },
+    /// Run the stability matrix (stiff and extreme cases, short runs) and print it; the runs
+    /// are saved and shared with `report`.
+    Stability {
+        /// Run every case afresh.
+        #[arg(long)]
+        rerun: bool,
+        /// Output folder (runs in OUT/runs, the table in OUT/figures/stability.csv).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
     /// One measurement of `bench`, in its own process (prints one CSV row).
     #[command(hide = true)]
     BenchOne {
@@ -159,10 +169,23 @@ fn main() -> ExitCode {
                 paper,
                 rerun,
                 render_only,
+                interrupt: Some(ctrl_c()),
             };
             match sphpms::report::report(&opts) {
                 Ok(index) => {
                     println!("report written to {}", index.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Command::Stability { rerun, out } => {
+            match sphpms::report::stability_only(&out, rerun, Some(ctrl_c())) {
+                Ok(table) => {
+                    println!("{}", table.trim_end());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
@@ -294,6 +317,19 @@ fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCo
     }
 }
 
+/// Ctrl-C: finish the current step, write a checkpoint, stop; a second Ctrl-C quits now.
+fn ctrl_c() -> Arc<AtomicBool> {
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = interrupt.clone();
+    let _ = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
+    });
+    interrupt
+}
+
 fn run_scenario(
     name: &str,
     out: Option<PathBuf>,
@@ -309,15 +345,7 @@ fn run_scenario(
         }
     };
     let out = out.unwrap_or_else(|| runner::default_out(&loaded.scenario.name));
-    // Ctrl-C: finish the current step, write a checkpoint, stop; a second Ctrl-C quits now.
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = interrupt.clone();
-    let _ = ctrlc::set_handler(move || {
-        if flag.swap(true, Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-        eprintln!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
-    });
+    let interrupt = ctrl_c();
     let opts = runner::RunOptions {
         out: Some(out.clone()),
         progress: !quiet,

@@ -9,6 +9,8 @@ pub mod snapshots;
 
 use runs::{RunSpec, SavedRun};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// How `report` is run.
 #[derive(Clone, Debug)]
@@ -21,6 +23,8 @@ pub struct ReportOptions {
     pub rerun: bool,
     /// Run nothing: render from the runs already saved (missing ones are left out).
     pub render_only: bool,
+    /// Raised by Ctrl-C: the current run stops with a checkpoint (the next report resumes it).
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// Every run of the report, in the order they are made (short ones first).
@@ -54,6 +58,7 @@ pub fn ensure_all(
     specs: &[RunSpec],
     rerun: bool,
     render_only: bool,
+    interrupt: Option<Arc<AtomicBool>>,
 ) -> Result<Vec<SavedRun>, String> {
     let mut done: Vec<SavedRun> = Vec::new();
     for (k, spec) in specs.iter().enumerate() {
@@ -74,7 +79,7 @@ pub fn ensure_all(
             continue;
         }
         eprintln!("report: run {}/{}", k + 1, specs.len());
-        done.push(runs::ensure(root, spec, rerun)?);
+        done.push(runs::ensure_with(root, spec, rerun, interrupt.clone())?);
     }
     Ok(done)
 }
@@ -88,7 +93,13 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     let cases = plan::stability();
     let studies = plan::studies(opts.paper);
     let specs = all_specs(opts.paper);
-    let runs = ensure_all(&root, &specs, opts.rerun, opts.render_only)?;
+    let runs = ensure_all(
+        &root,
+        &specs,
+        opts.rerun,
+        opts.render_only,
+        opts.interrupt.clone(),
+    )?;
     let pick = |list: &[RunSpec]| -> Vec<SavedRun> {
         list.iter()
             .filter_map(|s| {
@@ -135,4 +146,27 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
         if opts.paper { "paper (adds the finest resolutions; bodies at Δd = 0.05 m)" } else { "default (bodies at Δd = 0.1 m; `--paper` adds the seed's 0.05 m)" }
     );
     page::write(&opts.out, &intro, &sections)
+}
+
+/// The `stability` command: runs (or reads back) the stability matrix only, writes its table
+/// into `<out>/figures/stability.csv` and returns it as Markdown.
+pub fn stability_only(
+    out: &Path,
+    rerun: bool,
+    interrupt: Option<Arc<AtomicBool>>,
+) -> Result<String, String> {
+    let cases = plan::stability();
+    let specs: Vec<RunSpec> = cases.iter().map(|c| c.spec.clone()).collect();
+    check_specs(&specs)?;
+    let runs = ensure_all(&out.join("runs"), &specs, rerun, false, interrupt)?;
+    let figures = out.join("figures");
+    crate::io::ensure_writable(&figures, 0)?;
+    let items = render::stability(&figures, &cases, &runs)?;
+    Ok(items
+        .iter()
+        .map(|it| match &it.body {
+            page::Body::HtmlTable { md, .. } | page::Body::Table(md) => md.clone(),
+            page::Body::Figure(_) => String::new(),
+        })
+        .collect())
 }

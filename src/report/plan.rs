@@ -82,10 +82,12 @@ fn slab(dx: f64, boxes: &[(&str, [f64; 2])]) -> Vec<String> {
 }
 
 pub fn studies(paper: bool) -> Vec<Study> {
+    // The column is 0.2 x 0.5 m: spacings that divide both. (The 1 cm column of the scenario
+    // file costs about 10 min at h = 1.2 Δd and more at 1.5 Δd, so it is a `--paper` point.)
     let hydro: Vec<f64> = if paper {
-        vec![1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0, 1.0 / 140.0]
+        vec![1.0 / 30.0, 1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0]
     } else {
-        vec![1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0]
+        vec![1.0 / 30.0, 1.0 / 40.0, 1.0 / 60.0]
     };
     let dam: Vec<f64> = if paper {
         vec![5.0, 7.0, 10.0, 20.0]

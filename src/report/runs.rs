@@ -10,6 +10,8 @@ use crate::runner::{self, RunError, RunOptions};
 use crate::scenario;
 use crate::version;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// One simulation the report needs.
 #[derive(Clone, Debug)]
@@ -131,6 +133,17 @@ pub fn saved(root: &Path, spec: &RunSpec) -> Option<SavedRun> {
 /// The saved run of `spec`, made (or resumed) first if needed. A run that blows up is a
 /// result too (its summary says `stopped: ...`) and is kept.
 pub fn ensure(root: &Path, spec: &RunSpec, rerun: bool) -> Result<SavedRun, String> {
+    ensure_with(root, spec, rerun, None)
+}
+
+/// [`ensure`], stopping with a checkpoint when `interrupt` is raised (Ctrl-C); the next call
+/// resumes the run.
+pub fn ensure_with(
+    root: &Path,
+    spec: &RunSpec,
+    rerun: bool,
+    interrupt: Option<Arc<AtomicBool>>,
+) -> Result<SavedRun, String> {
     let dir = run_dir(root, spec)?;
     let done = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
@@ -155,10 +168,15 @@ pub fn ensure(root: &Path, spec: &RunSpec, rerun: bool) -> Result<SavedRun, Stri
         out: Some(dir.clone()),
         progress: true,
         resume,
+        interrupt,
         ..Default::default()
     };
     match runner::run(&loaded, &opts) {
         Ok(_) | Err(RunError::BlowUp { .. }) => read_back(spec, &dir, true),
+        Err(RunError::Interrupted { .. }) => Err(format!(
+            "interrupted during {} ({}); run the same command again to resume",
+            spec.scenario, spec.tag
+        )),
         Err(e) => Err(e.to_string()),
     }
 }
