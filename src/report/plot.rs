@@ -2,7 +2,7 @@
 //! PNG and SVG. The font is DejaVu Sans, embedded from `assets/`.
 
 use image::ImageEncoder;
-use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -241,7 +241,9 @@ where
     let areas = root.split_evenly((rows, columns.min(panels.len().max(1))));
     for ((panel, axes), area) in panels.iter().zip(areas.iter()) {
         let log = *axes == Axes::LogLog;
-        let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(panel, log);
+        // Log axes: the data is drawn as log10 on linear axes, labelled with the values.
+        let shown = if log { log10_panel(panel) } else { panel.clone() };
+        let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(&shown, false);
         if *axes == Axes::Equal {
             // Widen one range so that a metre is as long on both axes (plot area ~ 540 x 390).
             let (sx, sy) = ((x1 - x0) / 540.0, (y1 - y0) / 390.0);
@@ -259,19 +261,37 @@ where
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(70);
-        if log {
-            let chart = builder
-                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-                .map_err(|e| e.to_string())?;
-            fill(chart, panel, log, (x0, x1), (y0, y1))?;
-        } else {
-            let chart = builder
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            fill(chart, panel, log, (x0, x1), (y0, y1))?;
-        }
+        let chart = builder
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        fill(chart, &shown, log, (x0, x1), (y0, y1))?;
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// The panel with every point as (log10 x, log10 y); points not positive are left out.
+fn log10_panel(panel: &Panel) -> Panel {
+    let mut p = panel.clone();
+    for s in &mut p.series {
+        s.points = s
+            .points
+            .iter()
+            .filter(|&&q| drawable(true, q))
+            .map(|&(x, y)| (x.log10(), y.log10()))
+            .collect();
+    }
+    p
+}
+
+/// A tick label of a log axis at log10 value `v`: the value with two significant digits.
+fn log_label(v: &f64) -> String {
+    let x = 10f64.powf(*v);
+    if !(1e-3..1e5).contains(&x) {
+        format!("{x:.1e}")
+    } else {
+        let decimals = (1 - x.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    }
 }
 
 /// Thins a particle cloud to one point per cell of a 270 x 195 grid over the axes (about
@@ -295,8 +315,8 @@ fn thin(points: &[(f64, f64)], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Ve
     out
 }
 
-fn fill<'a, DB: DrawingBackend + 'a, X, Y>(
-    mut chart: ChartContext<'a, DB, Cartesian2d<X, Y>>,
+fn fill<'a, DB: DrawingBackend + 'a>(
+    mut chart: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     panel: &Panel,
     log: bool,
     xr: (f64, f64),
@@ -304,18 +324,20 @@ fn fill<'a, DB: DrawingBackend + 'a, X, Y>(
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    chart
-        .configure_mesh()
-        .x_desc(&panel.x_label)
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .light_line_style(RGBColor(235, 235, 235));
+    if log {
+        mesh.x_labels(7)
+            .y_labels(7)
+            .x_label_formatter(&log_label)
+            .y_label_formatter(&log_label);
+    }
+    mesh.draw().map_err(|e| e.to_string())?;
     for (k, s) in panel.series.iter().enumerate() {
         let color = s
             .color
@@ -325,7 +347,7 @@ where
             .points
             .iter()
             .copied()
-            .filter(|&p| drawable(log, p))
+            .filter(|&p| drawable(false, p))
             .collect();
         match s.style {
             Style::Line => chart
