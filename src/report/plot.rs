@@ -242,7 +242,11 @@ where
     for ((panel, axes), area) in panels.iter().zip(areas.iter()) {
         let log = *axes == Axes::LogLog;
         // Log axes: the data is drawn as log10 on linear axes, labelled with the values.
-        let shown = if log { log10_panel(panel) } else { panel.clone() };
+        let shown = if log {
+            log10_panel(panel)
+        } else {
+            panel.clone()
+        };
         let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(&shown, false);
         if *axes == Axes::Equal {
             // Widen one range so that a metre is as long on both axes (plot area ~ 540 x 390).
