@@ -55,10 +55,21 @@ pub fn impacts(paper: bool) -> Vec<RunSpec> {
     v
 }
 
+/// The resting body for the drift figures: 3 s, drift fitted over [1.5, 3] s (the bed has
+/// settled under the body by 1 s; 3 s instead of the scenario's 5 s keeps the report's eight
+/// variants and its resolution series within its time budget).
+fn resting_body_3s(variant: &str, dx: f64) -> RunSpec {
+    let mut r = resting_body(variant, dx);
+    r.tag += "-3s";
+    r.sets.push("numerics.end_time=3.0".into());
+    r.sets.push("bodies.0.drift_window=[1.5,3.0]".into());
+    r
+}
+
 /// Fig. 4: the resting body under every PMS variant.
 pub fn variants(paper: bool) -> Vec<RunSpec> {
     ALL.iter()
-        .map(|v| resting_body(v.name, body_spacing(paper)))
+        .map(|v| resting_body_3s(v.name, body_spacing(paper)))
         .collect()
 }
 
@@ -208,7 +219,10 @@ pub fn studies(paper: bool) -> Vec<Study> {
             methods: ["paper", "recommended"]
                 .iter()
                 .map(|&var| {
-                    let runs = body.iter().map(|&dx| (dx, resting_body(var, dx))).collect();
+                    let runs = body
+                        .iter()
+                        .map(|&dx| (dx, resting_body_3s(var, dx)))
+                        .collect();
                     (format!("PMS {var}"), runs)
                 })
                 .collect(),

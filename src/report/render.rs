@@ -183,6 +183,9 @@ pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
 
 /// Fig. 4: the resting body's vertical displacement under every PMS variant.
 pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
     let chosen: Vec<&SavedRun> = runs.iter().collect();
     let mut series = Vec::new();
     let mut table = String::from("| variant | drift rate (m/s) | R² | settlement (m) | status |\n| --- | --- | --- | --- | --- |\n");
@@ -347,7 +350,7 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
         Item::figure(
             &format!("Error against run time — {}", st.scenario),
             &stem,
-            &caption(&used, &format!("{} of `{}` against the wall time of the run (2 threads) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
+            &caption(&used, &format!("{} of `{}` against the wall time of the run (2 threads; the report's runs may share the machine with other work, so times are indicative) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
         ),
         Item::table(&format!("Convergence — {}", st.scenario), &table),
     ])
