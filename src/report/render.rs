@@ -144,7 +144,17 @@ pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
                     t.iter().copied().zip(v).collect(),
                 ));
             }
-            let tc = r.metric("body_contact_time");
+            // From the summary, or (a run stopped early has no observer metrics) from the series.
+            let mut tc = r.metric("body_contact_time");
+            if !tc.is_finite() {
+                let contact = r.column("body_medium_contact").unwrap_or_default();
+                tc = t
+                    .iter()
+                    .zip(&contact)
+                    .find(|(_, &c)| c > 0.5)
+                    .map(|(&time, _)| time)
+                    .unwrap_or(f64::NAN);
+            }
             if tc.is_finite() {
                 series.push(Series::line(
                     &format!("contact, t = {tc:.2} s"),
