@@ -147,7 +147,7 @@ pub fn studies(paper: bool) -> Vec<Study> {
                             )
                         })
                         .collect();
-                    (format!("h = {hf} dd"), runs)
+                    (format!("h = {hf} Δd"), runs)
                 })
                 .collect(),
         },
