@@ -72,11 +72,14 @@ pub fn ensure_all(
             });
             continue;
         }
-        if render_only {
+        if render_only || !rerun {
             if let Some(r) = runs::saved(root, spec) {
                 done.push(r);
+                continue;
             }
-            continue;
+            if render_only {
+                continue;
+            }
         }
         eprintln!("report: run {}/{}", k + 1, specs.len());
         done.push(runs::ensure_with(root, spec, rerun, interrupt.clone())?);

@@ -105,10 +105,12 @@ pub fn studies(paper: bool) -> Vec<Study> {
     } else {
         vec![5.0, 7.0, 10.0]
     };
+    // Spacings that divide the 0.2 x 0.1 m column; 0.67 cm (about 4 min per run) and 5 mm are
+    // `--paper` points, to keep the default report well under an hour.
     let soil: Vec<f64> = if paper {
-        vec![0.02, 0.01, 1.0 / 150.0, 0.005]
+        vec![0.025, 0.02, 0.01, 1.0 / 150.0, 0.005]
     } else {
-        vec![0.02, 0.01, 1.0 / 150.0]
+        vec![0.025, 0.02, 0.01]
     };
     let body: Vec<f64> = if paper {
         vec![0.15, 0.1, 0.075, 0.05]
