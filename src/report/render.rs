@@ -241,7 +241,7 @@ pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
         Item::figure(
             "Fig. 4 — resting body under every PMS variant",
             &stem,
-            &caption(&chosen, &format!("Vertical displacement dy of the body's mass centre against time, one line per PMS variant; the legend gives the drift rate, the slope of a least-squares line through dy(t) over {window} s. {}.", chosen.first().map(|r| what(r)).unwrap_or_default())),
+            &caption(&chosen, &format!("Vertical displacement dy of the body's mass centre against time, one line per PMS variant; the legend gives the drift rate, the slope of a least-squares line through dy(t) over {window} s. Runs: `resting-body` at Δd = {} m, one per variant.", chosen.first().map(|r| r.summary.parameters["numerics"]["spacing"].to_string()).unwrap_or_default())),
         ),
         Item::table("Drift rate by variant", &table),
     ])
