@@ -66,6 +66,19 @@ struct Schedule {
     wall_before: f64,
 }
 
+/// Writes a snapshot of the particles now (if the run writes outputs) and records it.
+fn snapshot(out: Option<&Path>, solver: &Solver, plan: &mut Schedule) -> std::io::Result<()> {
+    match out {
+        Some(dir) => vtu::write_snapshot(
+            dir,
+            &solver.scene.particles,
+            solver.time,
+            &mut plan.snapshots,
+        ),
+        None => Ok(()),
+    }
+}
+
 /// Bytes a run is expected to write: its snapshots (about 200 B per particle as VTU text) and
 /// two checkpoints' worth (one being written while the other exists).
 fn bytes_needed(particles: usize, n: &crate::scenario::schema::Numerics) -> u64 {
@@ -151,10 +164,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
             };
             solver.sort();
             record(&mut series, &solver, &observers).map_err(io)?;
-            if let Some(dir) = out {
-                vtu::write_snapshot(dir, &solver.scene.particles, 0.0, &mut plan.snapshots)
-                    .map_err(io)?;
-            }
+            snapshot(out, &solver, &mut plan).map_err(io)?;
             (series, plan)
         }
     };
@@ -176,15 +186,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
             bar.set_position((solver.time / n.end_time * 1000.0) as u64);
         }
         if solver.time >= plan.next_snapshot - eps {
-            if let Some(dir) = out {
-                vtu::write_snapshot(
-                    dir,
-                    &solver.scene.particles,
-                    solver.time,
-                    &mut plan.snapshots,
-                )
-                .map_err(io)?;
-            }
+            snapshot(out, &solver, &mut plan).map_err(io)?;
             plan.next_snapshot += n.snapshot_interval;
         }
         let Some(dir) = out else { continue };
@@ -219,16 +221,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     }
     bar.finish_and_clear();
     let wall = plan.wall_before + start.elapsed().as_secs_f64();
-    if let Some(dir) = out {
-        if plan.snapshots.last().is_none_or(|s| s.0 < solver.time) {
-            vtu::write_snapshot(
-                dir,
-                &solver.scene.particles,
-                solver.time,
-                &mut plan.snapshots,
-            )
-            .map_err(io)?;
-        }
+    if plan.snapshots.last().is_none_or(|s| s.0 < solver.time) {
+        snapshot(out, &solver, &mut plan).map_err(io)?;
     }
 
     let mut metrics = BTreeMap::new();

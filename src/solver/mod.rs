@@ -335,35 +335,24 @@ impl Solver {
                 });
             }
             Medium::Soil(s) => {
-                let p = &mut self.scene.particles;
-                let fields = Fields {
-                    kernel: self.scene.kernel,
-                    gravity: self.scene.gravity,
-                    no_slip: self.scene.slip == Slip::NoSlip,
-                    kind: &p.kind,
-                    pos: &p.pos,
-                    vel: &p.vel,
-                    visc_vel: &self.visc_vel,
-                    rho: &p.rho,
-                    mass: &p.mass,
-                };
-                let cells = &self.cells;
-                par_zip3(
-                    &mut drho,
-                    &mut p.stress,
-                    &mut p.pressure,
-                    |i, d, sigma, pr| {
-                        if fields.kind[i] != Kind::Wall {
-                            let (rate, l) = soil_continuity(&fields, cells, i);
-                            *d = rate;
-                            *sigma =
-                                s.dp.return_map(&(*sigma + s.dp.stress_rate(sigma, &l) * dt));
-                            *pr = -sigma.trace() / 3.0;
-                        } else {
-                            *d = 0.0;
-                        }
-                    },
-                );
+                // The stress and pressure are written here and read by no neighbour: take them
+                // out so that the shared read-only view of the other fields can be borrowed.
+                let mut stress = std::mem::take(&mut self.scene.particles.stress);
+                let mut pressure = std::mem::take(&mut self.scene.particles.pressure);
+                let (fields, cells) = (self.fields(), &self.cells);
+                par_zip3(&mut drho, &mut stress, &mut pressure, |i, d, sigma, pr| {
+                    if fields.kind[i] != Kind::Wall {
+                        let (rate, l) = soil_continuity(&fields, cells, i);
+                        *d = rate;
+                        *sigma =
+                            s.dp.return_map(&(*sigma + s.dp.stress_rate(sigma, &l) * dt));
+                        *pr = -sigma.trace() / 3.0;
+                    } else {
+                        *d = 0.0;
+                    }
+                });
+                self.scene.particles.stress = stress;
+                self.scene.particles.pressure = pressure;
             }
         }
         self.drho = drho;
