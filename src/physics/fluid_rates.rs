@@ -11,7 +11,7 @@
 //!   Wall neighbours take the Adami pressure and density of `walls_adami2012`.
 
 use super::viscosity::monaghan_pi;
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
 use crate::physics::Fields;
@@ -25,6 +25,8 @@ pub struct WaterView<'a> {
     /// Sound speed of each particle (m/s), computed once per step.
     pub sound: &'a [Real],
     pub pressure: &'a [Real],
+    /// Bonet & Lok correction matrix of each particle (empty: no correction).
+    pub correction: &'a [Mat3],
 }
 
 /// Momentum (pressure and viscosity) and gravity for medium particle `i`; also returns the
@@ -36,6 +38,12 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
     let pi_term = v.pressure[i] / (rhoi * rhoi);
     let ci = v.sound[i];
+    let corrected = !v.correction.is_empty();
+    let li = if corrected {
+        v.correction[i]
+    } else {
+        Mat3::identity()
+    };
     let mut acc = Vec3::zeros();
     let mut pairs = 0u32;
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
@@ -55,7 +63,19 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
                 0.5 * (rhoi + rhoj),
             );
         }
-        acc -= v.f.kernel.grad(&xij, r) * (v.f.mass[j] * coef);
+        let grad = v.f.kernel.grad(&xij, r);
+        let grad = if corrected {
+            // The pair's mean correction keeps the pair forces opposite (momentum conserved);
+            // a wall neighbour, a mirror of the medium, takes the particle's own.
+            if v.f.kind[j] == Kind::Wall {
+                li * grad
+            } else {
+                (li + v.correction[j]) * grad * 0.5
+            }
+        } else {
+            grad
+        };
+        acc -= grad * (v.f.mass[j] * coef);
     });
     (acc + v.f.gravity, pairs)
 }

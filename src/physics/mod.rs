@@ -2,6 +2,7 @@
 //! runner decides the parallel loops and calls these for particle `i`.
 pub mod eos;
 pub mod fluid_rates;
+pub mod gradient_correction_bonet_lok1999;
 pub mod soil;
 pub mod viscosity;
 pub mod walls_adami2012;

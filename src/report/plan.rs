@@ -272,6 +272,21 @@ pub fn stability() -> Vec<Case> {
             spec: collapse(format!("cfl{cfl}"), vec![s("numerics.cfl", cfl)]),
         });
     }
+    for phi in [0.0, 15.0, 30.0, 45.0] {
+        v.push(Case {
+            group:
+                "friction angle (soil-collapse, dd 1 cm, 0.05 s; cohesion 0, but 1 kPa at 0 deg)",
+            label: format!("phi = {phi} deg"),
+            spec: collapse(
+                format!("phi{phi}"),
+                // A soil with neither friction nor cohesion has no strength (refused as input).
+                vec![
+                    s("materials.0.friction_angle", phi),
+                    s("materials.0.cohesion", if phi == 0.0 { 1e3 } else { 0.0 }),
+                ],
+            ),
+        });
+    }
     for c in [0.0, 1e3, 1e4, 1e5] {
         v.push(Case {
             group: "cohesion (soil-collapse, dd 1 cm, 0.05 s; artificial stress on if cohesive)",

@@ -19,6 +19,8 @@ pub struct WaterModel {
     pub beta: Real,
     pub diffusion: schema::Diffusion,
     pub delta: Real,
+    /// Bonet & Lok (1999) kernel gradient correction in the momentum equation.
+    pub gradient_correction: bool,
 }
 
 /// Soil as the solver needs it.
@@ -98,6 +100,7 @@ impl Scene {
                 beta: w.viscosity_beta,
                 diffusion: w.diffusion,
                 delta: w.diffusion_delta,
+                gradient_correction: w.gradient_correction == schema::GradientCorrection::BonetLok,
             }),
             _ => None,
         });

@@ -170,6 +170,10 @@ pub struct Water {
     /// Density diffusion coefficient δ (-).
     #[serde(default = "default_delta")]
     pub diffusion_delta: f64,
+    /// Kernel gradient correction of the momentum equation: none, or bonet-lok (Bonet & Lok
+    /// 1999), which makes the SPH gradient exact for linear fields.
+    #[serde(default)]
+    pub gradient_correction: GradientCorrection,
 }
 
 fn default_gamma() -> f64 {
@@ -189,6 +193,15 @@ pub enum Diffusion {
     None,
     Molteni,
     Fourtakas,
+}
+
+/// Kernel gradient correction of the water momentum equation.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradientCorrection {
+    #[default]
+    None,
+    BonetLok,
 }
 
 /// A box of medium particles on the lattice of spacing Δd.

@@ -26,6 +26,7 @@ use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterView};
+use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
 use crate::physics::walls_adami2012::WallSums;
@@ -69,7 +70,7 @@ pub struct Solver {
     pub cfl: Real,
     /// Runaway-speed limit (m/s).
     pub max_speed: Real,
-    /// The last time step (s).
+    /// The last CFL time step (s), before a step is shortened to land on an output time.
     pub last_dt: Real,
     /// Dynamic relaxation: until this time (s) velocities are damped, `v ← v exp(-20 dt / T)`,
     /// to remove a start-up transient before anything is measured. 0: off.
@@ -85,6 +86,8 @@ pub struct Solver {
     /// Sound speed of each particle (water scenes; empty for soil, whose wave speed is fixed).
     sound: Vec<Real>,
     art: Vec<Mat3>,
+    /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
+    correction: Vec<Mat3>,
     /// Rate of density change Dρ/Dt of each particle in this step (kg/m³/s).
     drho: Vec<Real>,
     /// Scratch of the in-place reorder.
@@ -136,6 +139,7 @@ impl Solver {
             visc_vel: vec![Vec3::zeros(); n],
             sound: Vec::new(),
             art: Vec::new(),
+            correction: Vec::new(),
             drho: vec![0.0; n],
             sort_done: Vec::new(),
             wall_slots: Vec::new(),
@@ -263,6 +267,7 @@ impl Solver {
             water: w,
             sound: &self.sound,
             pressure: &p.pressure,
+            correction: &self.correction,
         }
     }
 
@@ -423,8 +428,10 @@ impl Solver {
                         })
                 }
             };
-            timestep::cfl_dt(h, self.cfl, signal, self.amax).min(dt_max)
+            timestep::cfl_dt(h, self.cfl, signal, self.amax)
         };
+        self.last_dt = dt;
+        let dt = dt.min(dt_max);
         // Stages 2 and 3.
         self.sort();
         self.walls();
@@ -452,7 +459,6 @@ impl Solver {
         self.correct_bodies(dt, false);
         self.time += dt;
         self.steps += 1;
-        self.last_dt = dt;
         // Stage 8.
         timestep::check(
             &self.scene.particles,
@@ -487,6 +493,19 @@ impl Solver {
         let mut pairs = std::mem::take(&mut self.pairs);
         match self.medium {
             Medium::Water(w) => {
+                if w.gradient_correction {
+                    let mut corr = std::mem::take(&mut self.correction);
+                    corr.resize(acc.len(), Mat3::identity());
+                    let (f, cells) = (self.fields(), &self.cells);
+                    par_map(&mut corr, |i| {
+                        if f.kind[i] != Kind::Wall {
+                            correction_matrix(&f, cells, i)
+                        } else {
+                            Mat3::identity()
+                        }
+                    });
+                    self.correction = corr;
+                }
                 let (rho, kind, body, body_eos) = (
                     &self.scene.particles.rho,
                     &self.scene.particles.kind,

@@ -130,6 +130,20 @@ fn water_blob_conserves_mass_and_momentum_and_does_not_gain_energy() {
 }
 
 #[test]
+fn water_blob_with_gradient_correction_conserves_momentum() {
+    // Bonet & Lok: each pair takes the mean of the two particles' correction matrices, so the
+    // pair forces stay opposite (not along the line of centres: angular momentum is not exact,
+    // and the energy is not guaranteed, so only momentum is checked).
+    let material = WATER.replace(
+        "diffusion",
+        "gradient_correction = \"bonet-lok\"\ndiffusion",
+    );
+    let (dp, [early, late]) = run_blob(&material, 300);
+    eprintln!("water, Bonet-Lok: |dP|/sum m|v| = {dp:.3e}, energy rise {early:.3e}, {late:.3e}");
+    assert!(dp < 1e-13, "momentum changed by {dp:.3e} of sum m|v|");
+}
+
+#[test]
 fn soil_blob_conserves_mass_and_momentum_and_does_not_gain_energy() {
     check("soil", SOIL);
 }

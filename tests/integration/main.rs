@@ -5,6 +5,7 @@ mod common;
 mod conservation;
 mod determinism;
 mod fuzz_input;
+mod gradient_correction;
 mod kernel;
 mod neighbors;
 mod plots;

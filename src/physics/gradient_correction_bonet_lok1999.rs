@@ -1,0 +1,35 @@
+//! Kernel gradient correction after Bonet & Lok (1999), Comput. Methods Appl. Mech. Engrg. 180,
+//! 97-115, eq. (38): `∇̃_i W_ij = L_i ∇_i W_ij` with
+//! `L_i = (Σ_j V_j (x_j - x_i) ⊗ ∇_i W_ij)⁻¹`, `V_j = m_j / ρ_j`, which makes the SPH gradient of
+//! any linear field exact. Why it matters here: at the seed's `h = 1.2 Δd` the cubic spline's
+//! matrix on a cubic lattice is `0.9817 I`, so an uncorrected column holds a pressure gradient
+//! 1.9 % steeper than `ρ g`, and a disordered one scatters around that.
+//!
+//! Near a free surface the support is cut and `L_i` grows without bound; there the correction is
+//! faded out: `L_i = I + w (M_i⁻¹ - I)` with `w` rising linearly from 0 at `det M_i = 0.4` to 1
+//! at `det M_i = 0.8` (a full support gives `det M ≈ 0.95-1`).
+
+use super::Fields;
+use crate::math::{Mat3, Real};
+use crate::neighbors::CellList;
+
+/// `det M` below which the correction is off, and above which it is whole.
+const DET_OFF: Real = 0.4;
+const DET_FULL: Real = 0.8;
+
+/// The correction matrix `L_i` of particle `i` (walls and bodies included as neighbours).
+#[inline]
+pub fn correction_matrix(f: &Fields, cells: &CellList, i: usize) -> Mat3 {
+    let mut m = Mat3::zeros();
+    cells.for_each_neighbor(i, f.pos, |j, xij, r| {
+        // (x_j - x_i) ⊗ ∇_i W_ij = -x_ij ⊗ x_ij F(r).
+        let c = -f.mass[j] / f.rho[j] * f.kernel.dw_dr_over_r(r);
+        m += (xij * c) * xij.transpose();
+    });
+    let det = m.determinant();
+    let w = ((det - DET_OFF) / (DET_FULL - DET_OFF)).clamp(0.0, 1.0);
+    match m.try_inverse() {
+        Some(inv) if w > 0.0 => Mat3::identity() + (inv - Mat3::identity()) * w,
+        _ => Mat3::identity(),
+    }
+}

@@ -1,0 +1,55 @@
+//! The Bonet & Lok (1999) kernel gradient correction: at the seed's h = 1.2 Δd the plain SPH
+//! gradient of a cubic lattice is 0.9817 of the true one, so a column started at the exact
+//! hydrostatic density is pushed down at about 1.9 % of g; with the correction the pressure
+//! gradient balances gravity. Column without side walls (periodic x and z) on a floor.
+use crate::common::scenario_path;
+use sphpms::particles::Kind;
+use sphpms::scenario::{self, Scene};
+use sphpms::solver::Solver;
+
+/// Mean vertical acceleration over g of the particles away from the floor and the free surface,
+/// after the first force pass.
+fn interior_acceleration(correction: &str) -> f64 {
+    let dx = 0.02;
+    let sets: Vec<String> = vec![
+        format!("numerics.spacing={dx}"),
+        "domain.min=[0.0,-0.1,0.0]".into(),
+        "domain.max=[0.2,0.5,0.16]".into(),
+        "domain.periodic=[true,false,true]".into(),
+        "blocks.0.max=[0.2,0.3,0.16]".into(),
+        "walls.0.max=[0.2,0.35,0.16]".into(),
+        r#"walls.0.open=["+y","-x","+x"]"#.into(),
+        format!("materials.0.gradient_correction={correction}"),
+    ];
+    let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
+    let scene = Scene::build(&loaded.scenario).unwrap();
+    let mut s = Solver::new(scene, 0.2, None).unwrap();
+    s.step(1e-9).unwrap();
+    let p = &s.scene.particles;
+    let (mut sum, mut n) = (0.0, 0);
+    for i in 0..p.len() {
+        let y = p.pos[i].y;
+        if p.kind[i] == Kind::Medium && y > 3.0 * dx && y < 0.3 - 3.0 * dx {
+            sum += s.acc[i].y / 9.81;
+            n += 1;
+        }
+    }
+    assert!(n > 100);
+    sum / n as f64
+}
+
+#[test]
+fn gradient_correction_balances_the_hydrostatic_column() {
+    let plain = interior_acceleration("none");
+    let corrected = interior_acceleration("bonet-lok");
+    eprintln!("interior a_y / g: plain {plain:.3e}, corrected {corrected:.3e}");
+    // Plain: -(1 - 0.9817) g, plus the weak-compressibility term below. Corrected: only the
+    // O(g d / c0²) term of particles of equal mass on a lattice of equal spacing whose density
+    // grows with depth (d ≈ 0.15 m, c0 = 30 m/s: 0.16 %) remains.
+    assert!((plain + 0.0183).abs() < 0.003, "plain a_y/g = {plain}");
+    assert!(corrected.abs() < 3e-3, "corrected a_y/g = {corrected}");
+    assert!(
+        corrected.abs() < 0.2 * plain.abs(),
+        "corrected {corrected}, plain {plain}"
+    );
+}
