@@ -185,44 +185,32 @@ impl CellList {
     /// fixed order. `pos` must be the sorted positions of the last `sort`. The five cells of a
     /// row along x are contiguous in memory, so each of the 25 rows is one range (unless it
     /// wraps around a periodic x axis).
-    #[inline]
+    #[inline(always)]
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
-        if self.domain.periodic.iter().any(|&p| p) {
-            self.stencil::<true>(i, pos, &mut f)
+        let mut ranges = [(0u32, 0u32); 125];
+        let n = if self.domain.periodic.iter().any(|&p| p) {
+            self.stencil_ranges::<true>(i, &mut ranges)
         } else {
-            self.stencil::<false>(i, pos, &mut f)
-        }
+            self.stencil_ranges::<false>(i, &mut ranges)
+        };
+        self.scan(i, pos, &ranges[..n], &mut f);
     }
 
+    /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order;
+    /// returns how many of `ranges` it filled (at most 125, when a periodic x axis wraps).
     #[inline(always)]
-    fn stencil<const PERIODIC: bool>(
+    fn stencil_ranges<const PERIODIC: bool>(
         &self,
         i: usize,
-        pos: &[Vec3],
-        f: &mut impl FnMut(usize, Vec3, Real),
-    ) {
+        ranges: &mut [(u32, u32); 125],
+    ) -> usize {
         let ci = self.cell_of[i] as usize;
         let nx = self.dims[0];
         let c = [ci % nx, (ci / nx) % self.dims[1], ci / (nx * self.dims[1])];
-        let r2max = self.radius * self.radius;
-        let xi = pos[i];
-        let mut visit = |s: usize, e: usize| {
-            for (k, xj) in pos[s..e].iter().enumerate() {
-                let xij = if PERIODIC {
-                    self.domain.separation(&xi, xj)
-                } else {
-                    xi - xj
-                };
-                let r2 = xij.norm_squared();
-                let j = s + k;
-                if r2 < r2max && j != i {
-                    f(j, xij, r2.sqrt());
-                }
-            }
-        };
         let reach = REACH as i64;
         let x_wraps = PERIODIC && self.domain.periodic[0] && (c[0] < REACH || c[0] + REACH >= nx);
         let (x_lo, x_hi) = (c[0].saturating_sub(REACH), (c[0] + REACH).min(nx - 1));
+        let mut n = 0;
         for dz in -reach..=reach {
             let Some(z) = self.neighbor_coord(c[2], dz, 2) else {
                 continue;
@@ -235,19 +223,49 @@ impl CellList {
                     for dx in -reach..=reach {
                         if let Some(x) = self.neighbor_coord(c[0], dx, 0) {
                             let cell = self.cell_index([x, y, z]);
-                            visit(
-                                self.cell_start[cell] as usize,
-                                self.cell_start[cell + 1] as usize,
-                            );
+                            ranges[n] = (self.cell_start[cell], self.cell_start[cell + 1]);
+                            n += 1;
                         }
                     }
                 } else {
                     let first = self.cell_index([x_lo, y, z]);
                     let last = self.cell_index([x_hi, y, z]);
-                    visit(
-                        self.cell_start[first] as usize,
-                        self.cell_start[last + 1] as usize,
-                    );
+                    ranges[n] = (self.cell_start[first], self.cell_start[last + 1]);
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    // One call site of `f` (the ranges are gathered first, the periodic wrap is a predictable
+    // branch rather than a second instantiation), so that the compiler inlines the pair physics
+    // into the scan and keeps its sums in registers: 1.4 times faster than with the closure
+    // called from two instantiations. (Compacting the candidates into a buffer without a
+    // branch first was tried: slower.)
+    #[inline(always)]
+    fn scan(
+        &self,
+        i: usize,
+        pos: &[Vec3],
+        ranges: &[(u32, u32)],
+        f: &mut impl FnMut(usize, Vec3, Real),
+    ) {
+        let periodic = self.domain.periodic.iter().any(|&p| p);
+        let r2max = self.radius * self.radius;
+        let xi = pos[i];
+        for &(s, e) in ranges {
+            let (s, e) = (s as usize, e as usize);
+            for (k, xj) in pos[s..e].iter().enumerate() {
+                let xij = if periodic {
+                    self.domain.separation(&xi, xj)
+                } else {
+                    xi - xj
+                };
+                let r2 = xij.norm_squared();
+                let j = s + k;
+                if r2 < r2max && j != i {
+                    f(j, xij, r2.sqrt());
                 }
             }
         }

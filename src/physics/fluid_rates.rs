@@ -25,6 +25,8 @@ pub struct WaterView<'a> {
     /// Sound speed of each particle (m/s), computed once per step.
     pub sound: &'a [Real],
     pub pressure: &'a [Real],
+    /// `p/ρ²` of each particle, computed once per step.
+    pub p_rho2: &'a [Real],
     /// Bonet & Lok correction matrix of each particle (empty: no correction).
     pub correction: &'a [Mat3],
 }
@@ -36,7 +38,7 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
     let w = &v.water;
     let h = v.f.kernel.h;
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
-    let pi_term = v.pressure[i] / (rhoi * rhoi);
+    let pi_term = v.p_rho2[i];
     let ci = v.sound[i];
     let corrected = !v.correction.is_empty();
     let li = if corrected {
@@ -49,7 +51,7 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         pairs += 1;
         let rhoj = v.f.rho[j];
-        let mut coef = pi_term + v.pressure[j] / (rhoj * rhoj);
+        let mut coef = pi_term + v.p_rho2[j];
         if v.f.kind[j] != Kind::Wall || v.f.no_slip {
             let vij = vi - v.f.visc_vel[j];
             coef += monaghan_pi(

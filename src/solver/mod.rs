@@ -85,6 +85,8 @@ pub struct Solver {
     visc_vel: Vec<Vec3>,
     /// Sound speed of each particle (water scenes; empty for soil, whose wave speed is fixed).
     sound: Vec<Real>,
+    /// `p/ρ²` of each particle (water scenes), computed once per step for the momentum pairs.
+    p_rho2: Vec<Real>,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -138,6 +140,7 @@ impl Solver {
             pairs: vec![0; n],
             visc_vel: vec![Vec3::zeros(); n],
             sound: Vec::new(),
+            p_rho2: Vec::new(),
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -151,6 +154,7 @@ impl Solver {
         };
         if let Medium::Water(w) = medium {
             s.sound = vec![0.0; n];
+            s.p_rho2 = vec![0.0; n];
             s.body_eos = s
                 .scene
                 .bodies
@@ -267,6 +271,7 @@ impl Solver {
             water: w,
             sound: &self.sound,
             pressure: &p.pressure,
+            p_rho2: &self.p_rho2,
             correction: &self.correction,
         }
     }
@@ -512,9 +517,13 @@ impl Solver {
                     &self.scene.particles.body,
                     &self.body_eos,
                 );
-                par_map(&mut self.sound, |i| match kind[i] {
-                    Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
-                    _ => w.eos.sound_speed(rho[i]),
+                let pressure = &self.scene.particles.pressure;
+                par_zip2(&mut self.sound, &mut self.p_rho2, |i, c, pr2| {
+                    *c = match kind[i] {
+                        Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
+                        _ => w.eos.sound_speed(rho[i]),
+                    };
+                    *pr2 = pressure[i] / (rho[i] * rho[i]);
                 });
                 let (view, cells) = (self.water_view(w), &self.cells);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
