@@ -151,11 +151,10 @@ impl CellList {
     pub fn sort(&mut self, pos: &[Vec3]) -> &[u32] {
         let ncell = self.cell_start.len() - 1;
         let mut cell = std::mem::take(&mut self.scratch_cell);
-        cell.clear();
-        cell.extend(
-            pos.iter()
-                .map(|p| self.cell_index(self.cell_coords(p)) as u32),
-        );
+        cell.resize(pos.len(), 0);
+        crate::solver::parallel::par_map(&mut cell, |i| {
+            self.cell_index(self.cell_coords(&pos[i])) as u32
+        });
         self.scratch_cell = cell;
         let counts = &mut self.cell_start;
         counts.iter_mut().for_each(|c| *c = 0);

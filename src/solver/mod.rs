@@ -17,7 +17,8 @@
 //!
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
 //! from neighbours and write only their own particle, so the result is bit-for-bit the same on
-//! any number of threads. Only this module and `parallel` use threads.
+//! any number of threads. Only this module and `parallel` use threads (the cell list's sort
+//! maps cells through `parallel`).
 
 pub mod parallel;
 pub mod timestep;
@@ -36,6 +37,17 @@ use crate::scenario::schema::Slip;
 use crate::scenario::Scene;
 use parallel::{par_for, par_map, par_max, par_zip2, par_zip3};
 pub use timestep::BlowUp;
+
+/// What the wall stage gives each wall particle (computed in parallel, then written back).
+#[derive(Clone, Copy, Debug, Default)]
+struct WallState {
+    visc_vel: Vec3,
+    pressure: Real,
+    /// Density from the pressure (water).
+    rho: Real,
+    /// Extrapolated stress (soil).
+    stress: Mat3,
+}
 
 /// The medium of a scene, and so the physics of its passes.
 #[derive(Clone, Copy, Debug)]
@@ -96,7 +108,7 @@ pub struct Solver {
     sort_done: Vec<bool>,
     /// Slots of the wall particles after the last sort, and their Adami sums.
     wall_slots: Vec<u32>,
-    wall_sums: Vec<WallSums>,
+    wall_state: Vec<WallState>,
     has_walls: bool,
     /// Slot of each particle id after the last sort.
     slot: Vec<usize>,
@@ -146,7 +158,7 @@ impl Solver {
             drho: vec![0.0; n],
             sort_done: Vec::new(),
             wall_slots: Vec::new(),
-            wall_sums: Vec::new(),
+            wall_state: Vec::new(),
             has_walls,
             slot: Vec::new(),
             body_eos: Vec::new(),
@@ -236,8 +248,8 @@ impl Solver {
             self.wall_slots.clear();
             self.wall_slots
                 .extend((0..kind.len() as u32).filter(|&i| kind[i as usize] == Kind::Wall));
-            self.wall_sums
-                .resize(self.wall_slots.len(), WallSums::default());
+            self.wall_state
+                .resize(self.wall_slots.len(), WallState::default());
         }
         if !self.scene.bodies.is_empty() {
             self.scene.particles.fill_slots(&mut self.slot);
@@ -299,7 +311,8 @@ impl Solver {
         let (kind, pos, vel, rho, pr, stress) =
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         let slots = &self.wall_slots;
-        par_map(&mut self.wall_sums, |k| {
+        let medium = self.medium;
+        par_map(&mut self.wall_state, |k| {
             let mut s = WallSums::default();
             cells.for_each_neighbor(slots[k] as usize, pos, |j, xij, r| {
                 if kind[j] != Kind::Wall {
@@ -310,20 +323,34 @@ impl Solver {
                     }
                 }
             });
-            s
-        });
-        for (&i, s) in self.wall_slots.iter().zip(&self.wall_sums) {
-            let i = i as usize;
-            self.visc_vel[i] = s.no_slip_velocity();
-            match self.medium {
+            match medium {
                 Medium::Water(w) => {
-                    p.pressure[i] = s.pressure(&gravity);
-                    p.rho[i] = w.eos.density(p.pressure[i]);
+                    let pressure = s.pressure(&gravity);
+                    WallState {
+                        visc_vel: s.no_slip_velocity(),
+                        pressure,
+                        rho: w.eos.density(pressure),
+                        stress: Mat3::zeros(),
+                    }
                 }
                 Medium::Soil(_) => {
-                    p.stress[i] = s.stress(&gravity);
-                    p.pressure[i] = -p.stress[i].trace() / 3.0;
+                    let stress = s.stress(&gravity);
+                    WallState {
+                        visc_vel: s.no_slip_velocity(),
+                        pressure: -stress.trace() / 3.0,
+                        rho: 0.0,
+                        stress,
+                    }
                 }
+            }
+        });
+        for (&i, w) in self.wall_slots.iter().zip(&self.wall_state) {
+            let i = i as usize;
+            self.visc_vel[i] = w.visc_vel;
+            p.pressure[i] = w.pressure;
+            match self.medium {
+                Medium::Water(_) => p.rho[i] = w.rho,
+                Medium::Soil(_) => p.stress[i] = w.stress,
             }
         }
     }

@@ -58,3 +58,12 @@ pub fn par_max(n: usize, f: impl Fn(usize) -> Real + Sync + Send) -> Real {
         .map(f)
         .reduce(|| 0.0, Real::max)
 }
+
+/// The smallest value of `f(i)` over all particles (`u32::MAX` if there are none).
+pub fn par_min(n: usize, f: impl Fn(usize) -> u32 + Sync + Send) -> u32 {
+    (0..n)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(f)
+        .reduce(|| u32::MAX, u32::min)
+}

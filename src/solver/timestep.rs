@@ -36,15 +36,12 @@ pub fn check(
     step: u64,
     time: Real,
 ) -> Result<(), BlowUp> {
-    let mut worst: Option<(u32, String)> = None;
-    for i in 0..p.len() {
+    let failure = |i: usize| -> Option<String> {
         if p.kind[i] == Kind::Wall {
-            continue;
+            return None;
         }
         let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);
-        let what = if !(x.iter().all(|c| c.is_finite())
-            && v.iter().all(|c| c.is_finite())
-            && rho.is_finite())
+        if !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite()) && rho.is_finite())
         {
             Some("has a non-finite position, velocity or density (NaN)".to_string())
         } else if v.norm() > max_speed {
@@ -59,13 +56,15 @@ pub fn check(
             Some(format!("has a non-positive density {rho}"))
         } else {
             None
-        };
-        if let Some(w) = what {
-            if worst.as_ref().is_none_or(|(id, _)| p.id[i] < *id) {
-                worst = Some((p.id[i], w));
-            }
         }
-    }
+    };
+    // The lowest failing id, found in parallel (a minimum: the same on any thread count).
+    let worst =
+        super::parallel::par_min(p.len(), |i| failure(i).map(|_| p.id[i]).unwrap_or(u32::MAX));
+    let worst = (worst != u32::MAX).then(|| {
+        let k = p.id.iter().position(|&q| q == worst).unwrap_or(0);
+        (worst, failure(k).unwrap_or_default())
+    });
     match worst {
         None => Ok(()),
         Some((id, what)) => {
