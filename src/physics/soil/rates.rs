@@ -52,7 +52,10 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
                 s.wave_speed,
                 0.5 * (rhoi + rhoj),
             );
-            t -= Mat3::identity() * pi;
+            // `t -= I Π` on the diagonal only (the same bits, nine multiplications fewer).
+            for a in 0..3 {
+                t[(a, a)] -= pi;
+            }
         }
         if with_art && v.f.kind[j] != Kind::Wall {
             let f = (v.f.kernel.w(r) / v.w_dx).powf(n_exp);
