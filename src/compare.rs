@@ -44,7 +44,7 @@ pub fn run_all(
             progress: false,
             ..Default::default()
         };
-        eprintln!("variant {} ...", v.name);
+        crate::note!("variant {} ...", v.name);
         let (summary, series, status) = match runner::run(&loaded, &opts) {
             Ok(r) => (r.summary, r.series, "completed".to_string()),
             Err(runner::RunError::BlowUp { message, .. }) => {

@@ -1,6 +1,25 @@
 //! sphpms: weakly compressible SPH for water and for elastic-plastic soil, with rigid
 //! bodies by the PMS model, wrapped in a scenario runner that measures what the seed study
 //! (PMS sinking of a resting body) needs. See README.md for the pipeline and the file formats.
+/// `println!` that ignores a closed stdout (`sphpms list | head -1`): the run goes on and
+/// writes its files instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `eprintln!` that ignores a closed stderr, for the same reason.
+#[macro_export]
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 pub mod bench;
 pub mod compare;
 pub mod io;

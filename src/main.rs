@@ -116,14 +116,14 @@ fn main() -> ExitCode {
                 .build_global()
                 .is_err()
         {
-            eprintln!("error: --threads {n}: must be a positive number");
+            sphpms::note!("error: --threads {n}: must be a positive number");
             return ExitCode::from(2);
         }
     }
     match cli.command {
         Command::List => {
             for (name, _, description) in scenario::list_scenarios() {
-                println!("{name:<22} {description}");
+                sphpms::say!("{name:<22} {description}");
             }
             ExitCode::SUCCESS
         }
@@ -155,12 +155,12 @@ fn main() -> ExitCode {
         } => {
             let specs = sphpms::report::all_specs(paper);
             if let Err(e) = sphpms::report::check_specs(&specs) {
-                eprintln!("error: {e}");
+                sphpms::note!("error: {e}");
                 return ExitCode::from(2);
             }
             if check {
                 for s in &specs {
-                    println!("{:<20} {:<40} {}", s.scenario, s.tag, s.command());
+                    sphpms::say!("{:<20} {:<40} {}", s.scenario, s.tag, s.command());
                 }
                 return ExitCode::SUCCESS;
             }
@@ -173,11 +173,11 @@ fn main() -> ExitCode {
             };
             match sphpms::report::report(&opts) {
                 Ok(index) => {
-                    println!("report written to {}", index.display());
+                    sphpms::say!("report written to {}", index.display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    sphpms::note!("error: {e}");
                     ExitCode::from(2)
                 }
             }
@@ -185,11 +185,11 @@ fn main() -> ExitCode {
         Command::Stability { rerun, out } => {
             match sphpms::report::stability_only(&out, rerun, Some(ctrl_c())) {
                 Ok(table) => {
-                    println!("{}", table.trim_end());
+                    sphpms::say!("{}", table.trim_end());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    sphpms::note!("error: {e}");
                     ExitCode::from(2)
                 }
             }
@@ -201,16 +201,16 @@ fn main() -> ExitCode {
             threads,
         } => {
             let Some(kind) = sphpms::bench::SceneType::by_name(&scene) else {
-                eprintln!("error: unknown bench scene `{scene}`");
+                sphpms::note!("error: unknown bench scene `{scene}`");
                 return ExitCode::from(2);
             };
             match sphpms::bench::measure(kind, size, steps, threads) {
                 Ok(r) => {
-                    println!("{}", sphpms::bench::csv_row(&r));
+                    sphpms::say!("{}", sphpms::bench::csv_row(&r));
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    sphpms::note!("error: {e}");
                     ExitCode::from(3)
                 }
             }
@@ -221,13 +221,13 @@ fn main() -> ExitCode {
 fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> ExitCode {
     use sphpms::bench::{parse_row, SceneType};
     if let Err(e) = sphpms::io::ensure_writable(out, 0) {
-        eprintln!("error: {e}");
+        sphpms::note!("error: {e}");
         return ExitCode::from(2);
     }
     let exe = match std::env::current_exe() {
         Ok(e) => e,
         Err(e) => {
-            eprintln!("error: cannot find this program to run the measurements: {e}");
+            sphpms::note!("error: cannot find this program to run the measurements: {e}");
             return ExitCode::from(2);
         }
     };
@@ -243,7 +243,7 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
                 counts.push(1);
             }
             for t in counts {
-                eprintln!(
+                sphpms::note!(
                     "{} at about {n} particles, {t} thread(s), {k} steps ...",
                     kind.name()
                 );
@@ -268,7 +268,7 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
                 match row {
                     Some(r) => rows.push(r),
                     None => {
-                        eprintln!(
+                        sphpms::note!(
                             "error: {} at {n} particles: the measurement failed",
                             kind.name()
                         );
@@ -278,16 +278,16 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
             }
         }
     }
-    println!("{}", sphpms::bench::table(&rows).trim_end());
+    sphpms::say!("{}", sphpms::bench::table(&rows).trim_end());
     let csv = out.join("bench.csv");
     let text: Vec<String> = std::iter::once(sphpms::bench::CSV_HEADER.to_string())
         .chain(rows.iter().map(sphpms::bench::csv_row))
         .collect();
     if let Err(e) = sphpms::io::atomic_write(&csv, (text.join("\n") + "\n").as_bytes()) {
-        eprintln!("error: {}: {e}", csv.display());
+        sphpms::note!("error: {}: {e}", csv.display());
         return ExitCode::from(2);
     }
-    println!("written to {}", csv.display());
+    sphpms::say!("written to {}", csv.display());
     ExitCode::SUCCESS
 }
 
@@ -295,23 +295,23 @@ fn compare_variants(name: &str, out: Option<PathBuf>, sets: &[String]) -> ExitCo
     let path = match scenario::find_scenario(name) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("error: {e}");
+            sphpms::note!("error: {e}");
             return ExitCode::from(2);
         }
     };
     match sphpms::compare::compare_variants(&path, out, sets) {
         Ok(dir) => {
-            println!(
+            sphpms::say!(
                 "{}",
                 std::fs::read_to_string(dir.join("variants.csv"))
                     .unwrap_or_default()
                     .trim_end()
             );
-            println!("outputs in {}", dir.display());
+            sphpms::say!("outputs in {}", dir.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            sphpms::note!("error: {e}");
             ExitCode::from(2)
         }
     }
@@ -325,7 +325,7 @@ fn ctrl_c() -> Arc<AtomicBool> {
         if flag.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
-        eprintln!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
+        sphpms::note!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
     });
     interrupt
 }
@@ -340,7 +340,7 @@ fn run_scenario(
     let loaded = match scenario::find_scenario(name).and_then(|p| scenario::load(&p, sets)) {
         Ok(l) => l,
         Err(e) => {
-            eprintln!("error: {e}");
+            sphpms::note!("error: {e}");
             return ExitCode::from(2);
         }
     };
@@ -356,14 +356,14 @@ fn run_scenario(
     match runner::run(&loaded, &opts) {
         Ok(r) => {
             for (k, m) in &r.summary.metrics {
-                println!("{k:<28} {:>14.6e} {:<6} {}", m.value, m.unit, m.description);
+                sphpms::say!("{k:<28} {:>14.6e} {:<6} {}", m.value, m.unit, m.description);
             }
-            println!("{}", runner::timing_line(&r.summary.timing));
-            println!("outputs in {}", out.display());
+            sphpms::say!("{}", runner::timing_line(&r.summary.timing));
+            sphpms::say!("outputs in {}", out.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            sphpms::note!("error: {e}");
             ExitCode::from(match e {
                 runner::RunError::BlowUp { .. } => 3,
                 runner::RunError::Interrupted { .. } => 130,

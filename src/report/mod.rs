@@ -81,7 +81,7 @@ pub fn ensure_all(
                 continue;
             }
         }
-        eprintln!("report: run {}/{}", k + 1, specs.len());
+        crate::note!("report: run {}/{}", k + 1, specs.len());
         done.push(runs::ensure_with(root, spec, rerun, interrupt.clone())?);
     }
     Ok(done)

@@ -158,7 +158,7 @@ pub fn ensure_with(
     }
     let path = scenario::find_scenario(&spec.scenario).map_err(|e| e.to_string())?;
     let loaded = scenario::load(&path, &spec.sets).map_err(|e| e.to_string())?;
-    eprintln!(
+    crate::note!(
         "report: {} {} ({}) ...",
         if resume { "resuming" } else { "running" },
         spec.scenario,

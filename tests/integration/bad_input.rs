@@ -162,3 +162,19 @@ fn too_little_free_space_is_an_error_before_the_run() {
     );
     assert!(sphpms::io::ensure_writable(&d, 1).is_ok());
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    // The read end is closed before the program starts, so its first line already fails
+    // (`sphpms list | head -0`); Rust ignores SIGPIPE, so a bare println! would panic.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(binary())
+        .arg("list")
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
