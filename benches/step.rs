@@ -1,38 +1,43 @@
-//! Criterion benches: the neighbour build (counting sort + reorder) and one full step of a 3D
-//! water block of about 100k medium particles in a tank (hydrostatic-column at Δd = 5 mm).
+//! Criterion benches (`cargo bench --bench step`): the neighbour build (counting sort + reorder),
+//! each pass of the step (walls, force, continuity) and one whole step, for the `bench`
+//! command's water dam break and soil block (src/bench.rs) at about 20k, 200k and 1M particles.
+//! `SPHPMS_BENCH_SIZES=20000,200000` limits the sizes (the 1M scenes take a few minutes).
 use criterion::{criterion_group, criterion_main, Criterion};
-use sphpms::scenario::{self, Scene};
-use sphpms::solver::Solver;
-use std::path::Path;
+use sphpms::bench::{build, SceneType};
+use sphpms::solver::Stage;
 
-fn water_block() -> Solver {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/hydrostatic-column.toml");
-    let sets: Vec<String> = [
-        "numerics.spacing=0.005",
-        "domain.max=[0.25,0.7,0.125]",
-        "blocks.0.max=[0.2,0.5,0.125]",
-        "walls.0.max=[0.2,0.6,0.125]",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let loaded = scenario::load(&path, &sets).expect("bench scenario");
-    let scene = Scene::build(&loaded.scenario).expect("bench scene");
-    Solver::new(scene, loaded.scenario.numerics.cfl, None).expect("bench solver")
+fn sizes() -> Vec<usize> {
+    std::env::var("SPHPMS_BENCH_SIZES")
+        .ok()
+        .map(|v| v.split(',').filter_map(|s| s.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![20_000, 200_000, 1_000_000])
 }
 
 fn benches(c: &mut Criterion) {
-    let mut solver = water_block();
-    let n = solver.scene.particles.len();
-    let mut group = c.benchmark_group(format!("water block, {n} particles"));
-    group.sample_size(10);
-    group.bench_function("neighbour build (sort + reorder)", |b| {
-        b.iter(|| solver.sort())
-    });
-    group.bench_function("full step", |b| {
-        b.iter(|| solver.step(1.0).expect("stable"))
-    });
-    group.finish();
+    for kind in [SceneType::Water, SceneType::Soil] {
+        for size in sizes() {
+            let mut solver = build(kind, size).expect("bench scene");
+            // Two steps first, so that the state is one of a running scene.
+            for _ in 0..2 {
+                solver.step(1.0).expect("stable");
+            }
+            let n = solver.scene.particles.len();
+            let mut group = c.benchmark_group(format!("{}, {n} particles", kind.name()));
+            group.sample_size(10);
+            for (name, stage) in [
+                ("neighbour build (sort + reorder)", Stage::Sort),
+                ("wall pass", Stage::Walls),
+                ("force pass", Stage::Force),
+                ("continuity pass", Stage::Continuity),
+            ] {
+                group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
+            }
+            group.bench_function("full step", |b| {
+                b.iter(|| solver.step(1.0).expect("stable"))
+            });
+            group.finish();
+        }
+    }
 }
 
 criterion_group!(step, benches);

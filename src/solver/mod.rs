@@ -38,6 +38,19 @@ use crate::scenario::Scene;
 use parallel::{par_for, par_map, par_max, par_zip2, par_zip3};
 pub use timestep::BlowUp;
 
+/// A stage of the step that the benchmarks time on its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Stage 2: counting sort and cell list.
+    Sort,
+    /// Stage 3: wall pressure (or stress) from the medium.
+    Walls,
+    /// Stage 4's pass: accelerations.
+    Force,
+    /// Stage 6's pass: density rate (and the soil's stress, over a zero step).
+    Continuity,
+}
+
 /// What the wall stage gives each wall particle (computed in parallel, then written back).
 #[derive(Clone, Copy, Debug, Default)]
 struct WallState {
@@ -253,6 +266,16 @@ impl Solver {
         }
         if !self.scene.bodies.is_empty() {
             self.scene.particles.fill_slots(&mut self.slot);
+        }
+    }
+
+    /// Runs one stage on the current state without advancing time (for the benchmarks).
+    pub fn run_stage(&mut self, stage: Stage) {
+        match stage {
+            Stage::Sort => self.sort(),
+            Stage::Walls => self.walls(),
+            Stage::Force => self.force_pass(),
+            Stage::Continuity => self.continuity(0.0),
         }
     }
 
