@@ -195,6 +195,21 @@ impl CellList {
         self.scan(i, pos, &ranges[..n], &mut f);
     }
 
+    /// Whether any particle counted by `prefix` lies in the cells around particle `i`'s:
+    /// `prefix[k]` is how many of the sorted particles before `k` are counted (length n + 1).
+    /// A quick test over the stencil's ranges, without visiting the particles.
+    pub fn any_in_stencil(&self, i: usize, prefix: &[u32]) -> bool {
+        let mut ranges = [(0u32, 0u32); 125];
+        let n = if self.domain.periodic.iter().any(|&p| p) {
+            self.stencil_ranges::<true>(i, &mut ranges)
+        } else {
+            self.stencil_ranges::<false>(i, &mut ranges)
+        };
+        ranges[..n]
+            .iter()
+            .any(|&(s, e)| prefix[e as usize] > prefix[s as usize])
+    }
+
     /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order;
     /// returns how many of `ranges` it filled (at most 125, when a periodic x axis wraps).
     #[inline(always)]

@@ -122,6 +122,8 @@ pub struct Solver {
     /// Slots of the wall particles after the last sort, and their Adami sums.
     wall_slots: Vec<u32>,
     wall_state: Vec<WallState>,
+    /// `medium_before[k]`: medium and body particles among the first `k` sorted slots.
+    medium_before: Vec<u32>,
     has_walls: bool,
     /// Slot of each particle id after the last sort.
     slot: Vec<usize>,
@@ -172,6 +174,7 @@ impl Solver {
             sort_done: Vec::new(),
             wall_slots: Vec::new(),
             wall_state: Vec::new(),
+            medium_before: Vec::new(),
             has_walls,
             slot: Vec::new(),
             body_eos: Vec::new(),
@@ -263,6 +266,15 @@ impl Solver {
                 .extend((0..kind.len() as u32).filter(|&i| kind[i as usize] == Kind::Wall));
             self.wall_state
                 .resize(self.wall_slots.len(), WallState::default());
+            // Medium particles before each sorted slot, so that a wall particle with no medium
+            // in its stencil (a dry wall) is known without scanning its neighbours.
+            self.medium_before.clear();
+            self.medium_before.push(0);
+            let mut count = 0u32;
+            for &k in kind.iter() {
+                count += (k != Kind::Wall) as u32;
+                self.medium_before.push(count);
+            }
         }
         if !self.scene.bodies.is_empty() {
             self.scene.particles.fill_slots(&mut self.slot);
@@ -335,17 +347,22 @@ impl Solver {
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         let slots = &self.wall_slots;
         let medium = self.medium;
+        let medium_before = &self.medium_before;
         par_map(&mut self.wall_state, |k| {
             let mut s = WallSums::default();
-            cells.for_each_neighbor(slots[k] as usize, pos, |j, xij, r| {
-                if kind[j] != Kind::Wall {
-                    let w = kernel.w(r);
-                    s.add(w, pr[j], rho[j], &xij, &vel[j]);
-                    if soil {
-                        s.add_stress(w, &stress[j]);
+            let i = slots[k] as usize;
+            // A dry wall's sums stay empty: skip the scan (same result, most of a tray's floor).
+            if cells.any_in_stencil(i, medium_before) {
+                cells.for_each_neighbor(i, pos, |j, xij, r| {
+                    if kind[j] != Kind::Wall {
+                        let w = kernel.w(r);
+                        s.add(w, pr[j], rho[j], &xij, &vel[j]);
+                        if soil {
+                            s.add_stress(w, &stress[j]);
+                        }
                     }
-                }
-            });
+                });
+            }
             match medium {
                 Medium::Water(w) => {
                     let pressure = s.pressure(&gravity);
