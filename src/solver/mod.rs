@@ -119,7 +119,7 @@ pub struct Solver {
     drho: Vec<Real>,
     /// Scratch of the in-place reorder.
     sort_done: Vec<bool>,
-    /// Slots of the wall particles after the last sort, and their Adami sums.
+    /// Slots of the wall particles after the last sort, and what the wall stage gives them.
     wall_slots: Vec<u32>,
     wall_state: Vec<WallState>,
     /// `medium_before[k]`: medium and body particles among the first `k` sorted slots.
