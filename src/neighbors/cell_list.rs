@@ -187,11 +187,7 @@ impl CellList {
     #[inline(always)]
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
         let mut ranges = [(0u32, 0u32); 125];
-        let n = if self.domain.periodic.iter().any(|&p| p) {
-            self.stencil_ranges::<true>(i, &mut ranges)
-        } else {
-            self.stencil_ranges::<false>(i, &mut ranges)
-        };
+        let n = self.ranges(i, &mut ranges);
         self.scan(i, pos, &ranges[..n], &mut f);
     }
 
@@ -200,14 +196,20 @@ impl CellList {
     /// A quick test over the stencil's ranges, without visiting the particles.
     pub fn any_in_stencil(&self, i: usize, prefix: &[u32]) -> bool {
         let mut ranges = [(0u32, 0u32); 125];
-        let n = if self.domain.periodic.iter().any(|&p| p) {
-            self.stencil_ranges::<true>(i, &mut ranges)
-        } else {
-            self.stencil_ranges::<false>(i, &mut ranges)
-        };
+        let n = self.ranges(i, &mut ranges);
         ranges[..n]
             .iter()
             .any(|&(s, e)| prefix[e as usize] > prefix[s as usize])
+    }
+
+    /// The stencil ranges of particle `i` (see `stencil_ranges`), for this domain's periodicity.
+    #[inline(always)]
+    fn ranges(&self, i: usize, ranges: &mut [(u32, u32); 125]) -> usize {
+        if self.domain.periodic.iter().any(|&p| p) {
+            self.stencil_ranges::<true>(i, ranges)
+        } else {
+            self.stencil_ranges::<false>(i, ranges)
+        }
     }
 
     /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order;
