@@ -1,5 +1,6 @@
-//! The `bench` command: the speed of a step on three scene types (3D water dam break, soil
-//! block, soil block with a standing rigid body) at several sizes, on 2 threads and on 1. Prints
+//! The `bench` command: the speed of a step on four scene types (3D water dam break, soil
+//! block, soil block with a standing rigid body, and a periodic box of water at rest, whose
+//! make-up does not change with its size) at several sizes, on 2 threads and on 1. Prints
 //! one table (particles, neighbours, particle-steps/s, in-support pair interactions/s of the
 //! force pass, bytes per particle from the peak resident set) and writes it as CSV.
 
@@ -14,6 +15,10 @@ pub enum SceneType {
     Water,
     Soil,
     SoilWithBody,
+    /// Water at rest filling a box periodic along all three axes: no walls and no free
+    /// surface at any size, so its cost per particle-step shows how the step scales with the
+    /// particle count alone (the tank scenes' share of cheap wall particles falls with size).
+    WaterBox,
 }
 
 impl SceneType {
@@ -27,16 +32,23 @@ impl SceneType {
             SceneType::Water => "water",
             SceneType::Soil => "soil",
             SceneType::SoilWithBody => "soil-body",
+            SceneType::WaterBox => "water-box",
         }
     }
 
-    pub const ALL: [SceneType; 3] = [SceneType::Water, SceneType::Soil, SceneType::SoilWithBody];
+    pub const ALL: [SceneType; 4] = [
+        SceneType::Water,
+        SceneType::Soil,
+        SceneType::SoilWithBody,
+        SceneType::WaterBox,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             SceneType::Water => "water dam break",
             SceneType::Soil => "soil block",
             SceneType::SoilWithBody => "soil block + body",
+            SceneType::WaterBox => "water box (periodic)",
         }
     }
 }
@@ -44,6 +56,9 @@ impl SceneType {
 /// A 3D scene: a 0.6 m cube of medium against the back wall of a 1.6 x 0.7 x 0.6 m tank,
 /// released at t = 0 (for soil, a sand at geostatic stress; with a standing body beside it).
 pub fn scene_text(kind: SceneType, spacing: f64) -> String {
+    if kind == SceneType::WaterBox {
+        return water_box_text(spacing);
+    }
     let material = match kind {
         SceneType::Water => {
             "model = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n"
@@ -74,8 +89,29 @@ pub fn scene_text(kind: SceneType, spacing: f64) -> String {
     )
 }
 
+/// Side of the periodic water box (m).
+const BOX: f64 = 0.6;
+
+/// A `BOX`-wide cube of water at rest, periodic along x, y and z, without gravity; `spacing`
+/// should divide `BOX` so that the lattice closes across the periodic faces.
+fn water_box_text(spacing: f64) -> String {
+    format!(
+        "name = \"bench\"\ndescription = \"bench\"\ngravity = [0.0, 0.0, 0.0]\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
+         [domain]\nmin = [0.0, 0.0, 0.0]\nmax = [{BOX}, {BOX}, {BOX}]\nperiodic = [true, true, true]\n\
+         [[materials]]\nmodel = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n\
+         [[blocks]]\nname = \"box\"\nmaterial = \"m\"\nmin = [0.0, 0.0, 0.0]\nmax = [{BOX}, {BOX}, {BOX}]\n"
+    )
+}
+
 /// Builds the scene of `kind` with about `target` particles.
 pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
+    if kind == SceneType::WaterBox {
+        let n = (target as f64).cbrt().round().max(6.0);
+        let (sc, _) = scenario::load_str(&water_box_text(BOX / n), "bench", &[])
+            .map_err(|e| e.to_string())?;
+        let cfl = sc.numerics.cfl;
+        return Solver::new(Scene::build(&sc)?, cfl, None);
+    }
     let mut spacing = 0.02;
     let mut scene = None;
     for _ in 0..3 {

@@ -186,7 +186,7 @@ impl CellList {
     /// wraps around a periodic x axis).
     #[inline(always)]
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
-        let mut ranges = [(0u32, 0u32); 125];
+        let mut ranges = [Range::EMPTY; 125];
         let n = self.ranges(i, &mut ranges);
         self.scan(i, pos, &ranges[..n], &mut f);
     }
@@ -195,16 +195,16 @@ impl CellList {
     /// `prefix[k]` is how many of the sorted particles before `k` are counted (length n + 1).
     /// A quick test over the stencil's ranges, without visiting the particles.
     pub fn any_in_stencil(&self, i: usize, prefix: &[u32]) -> bool {
-        let mut ranges = [(0u32, 0u32); 125];
+        let mut ranges = [Range::EMPTY; 125];
         let n = self.ranges(i, &mut ranges);
         ranges[..n]
             .iter()
-            .any(|&(s, e)| prefix[e as usize] > prefix[s as usize])
+            .any(|r| prefix[r.end as usize] > prefix[r.start as usize])
     }
 
     /// The stencil ranges of particle `i` (see `stencil_ranges`), for this domain's periodicity.
     #[inline(always)]
-    fn ranges(&self, i: usize, ranges: &mut [(u32, u32); 125]) -> usize {
+    fn ranges(&self, i: usize, ranges: &mut [Range; 125]) -> usize {
         if self.domain.periodic.iter().any(|&p| p) {
             self.stencil_ranges::<true>(i, ranges)
         } else {
@@ -214,12 +214,9 @@ impl CellList {
 
     /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order;
     /// returns how many of `ranges` it filled (at most 125, when a periodic x axis wraps).
+    /// A range reached across a periodic face carries the image shift of its cells.
     #[inline(always)]
-    fn stencil_ranges<const PERIODIC: bool>(
-        &self,
-        i: usize,
-        ranges: &mut [(u32, u32); 125],
-    ) -> usize {
+    fn stencil_ranges<const PERIODIC: bool>(&self, i: usize, ranges: &mut [Range; 125]) -> usize {
         let ci = self.cell_of[i] as usize;
         let nx = self.dims[0];
         let c = [ci % nx, (ci / nx) % self.dims[1], ci / (nx * self.dims[1])];
@@ -228,25 +225,33 @@ impl CellList {
         let (x_lo, x_hi) = (c[0].saturating_sub(REACH), (c[0] + REACH).min(nx - 1));
         let mut n = 0;
         for dz in -reach..=reach {
-            let Some(z) = self.neighbor_coord(c[2], dz, 2) else {
+            let Some((z, sz)) = self.neighbor_coord(c[2], dz, 2) else {
                 continue;
             };
             for dy in -reach..=reach {
-                let Some(y) = self.neighbor_coord(c[1], dy, 1) else {
+                let Some((y, sy)) = self.neighbor_coord(c[1], dy, 1) else {
                     continue;
                 };
                 if x_wraps {
                     for dx in -reach..=reach {
-                        if let Some(x) = self.neighbor_coord(c[0], dx, 0) {
+                        if let Some((x, sx)) = self.neighbor_coord(c[0], dx, 0) {
                             let cell = self.cell_index([x, y, z]);
-                            ranges[n] = (self.cell_start[cell], self.cell_start[cell + 1]);
+                            ranges[n] = Range {
+                                start: self.cell_start[cell],
+                                end: self.cell_start[cell + 1],
+                                shift: Vec3::new(sx, sy, sz),
+                            };
                             n += 1;
                         }
                     }
                 } else {
                     let first = self.cell_index([x_lo, y, z]);
                     let last = self.cell_index([x_hi, y, z]);
-                    ranges[n] = (self.cell_start[first], self.cell_start[last + 1]);
+                    ranges[n] = Range {
+                        start: self.cell_start[first],
+                        end: self.cell_start[last + 1],
+                        shift: Vec3::new(0.0, sy, sz),
+                    };
                     n += 1;
                 }
             }
@@ -254,30 +259,27 @@ impl CellList {
         n
     }
 
-    // One call site of `f` (the ranges are gathered first, the periodic wrap is a predictable
-    // branch rather than a second instantiation), so that the compiler inlines the pair physics
-    // into the scan and keeps its sums in registers: 1.4 times faster than with the closure
-    // called from two instantiations. (Compacting the candidates into a buffer without a
-    // branch first was tried: slower.)
+    // One call site of `f` (the ranges are gathered first, the periodic images are a shift
+    // per range rather than a test per candidate), so that the compiler inlines the pair
+    // physics into the scan and keeps its sums in registers: 1.4 times faster than with the
+    // closure called from two instantiations. (Compacting the candidates into a buffer without
+    // a branch first was tried: slower; so was cutting the stencil to the sphere.)
     #[inline(always)]
     fn scan(
         &self,
         i: usize,
         pos: &[Vec3],
-        ranges: &[(u32, u32)],
+        ranges: &[Range],
         f: &mut impl FnMut(usize, Vec3, Real),
     ) {
-        let periodic = self.domain.periodic.iter().any(|&p| p);
         let r2max = self.radius * self.radius;
         let xi = pos[i];
-        for &(s, e) in ranges {
-            let (s, e) = (s as usize, e as usize);
+        for r in ranges {
+            let (s, e) = (r.start as usize, r.end as usize);
             for (k, xj) in pos[s..e].iter().enumerate() {
-                let xij = if periodic {
-                    self.domain.separation(&xi, xj)
-                } else {
-                    xi - xj
-                };
+                // `x_i - x_j` to the image of `j` nearest to `i` (the shift is zero off the
+                // periodic faces, and adding zero changes no bit of a difference).
+                let xij = (xi - xj) + r.shift;
                 let r2 = xij.norm_squared();
                 let j = s + k;
                 if r2 < r2max && j != i {
@@ -287,16 +289,38 @@ impl CellList {
         }
     }
 
+    /// The coordinate `d` cells from `c` along `axis`, and the shift (m) that takes a position
+    /// in that cell to its image next to `c` (non-zero only across a periodic face).
     #[inline]
-    fn neighbor_coord(&self, c: usize, d: i64, axis: usize) -> Option<usize> {
+    fn neighbor_coord(&self, c: usize, d: i64, axis: usize) -> Option<(usize, Real)> {
         let n = self.dims[axis] as i64;
         let v = c as i64 + d;
+        let length = self.domain.max[axis] - self.domain.min[axis];
         if v >= 0 && v < n {
-            Some(v as usize)
+            Some((v as usize, 0.0))
         } else if self.domain.periodic[axis] {
-            Some(v.rem_euclid(n) as usize)
+            // A cell past the upper face is a cell near the lower one: its particles are
+            // nearer at `x + L`, so `x_i - x_j` takes `-L` (and `+L` past the lower face).
+            let shift = if v < 0 { length } else { -length };
+            Some((v.rem_euclid(n) as usize, shift))
         } else {
             None
         }
     }
+}
+
+/// A run of sorted particles visited by a scan, with the image shift added to `x_i - x_j`.
+#[derive(Clone, Copy, Debug)]
+struct Range {
+    start: u32,
+    end: u32,
+    shift: Vec3,
+}
+
+impl Range {
+    const EMPTY: Range = Range {
+        start: 0,
+        end: 0,
+        shift: Vec3::new(0.0, 0.0, 0.0),
+    };
 }

@@ -255,8 +255,13 @@ impl Solver {
         &self.cells
     }
 
-    /// Sorts the particles by cell and rebuilds the cell list.
+    /// Wraps the particles into the domain along its periodic axes, sorts them by cell and
+    /// rebuilds the cell list.
     pub fn sort(&mut self) {
+        let domain = &self.scene.domain;
+        if domain.periodic.iter().any(|&p| p) {
+            par_for(&mut self.scene.particles.pos, |_, x| domain.wrap(x));
+        }
         let order = self.cells.sort(&self.scene.particles.pos);
         self.scene.particles.reorder(order, &mut self.sort_done);
         if self.has_walls {
@@ -457,14 +462,15 @@ impl Solver {
         });
     }
 
-    /// Drift `x += v dt` (with `dt` given) of every medium particle, wrapped into the domain.
+    /// Drift `x += v dt` (with `dt` given) of every medium particle. A particle that crosses a
+    /// periodic face is wrapped back into the domain by the next sort, not here: until then
+    /// it stays next to the cell it is listed in, which the scans' image shifts rely on.
     fn drift(&mut self, dt: Real) {
         let p = &mut self.scene.particles;
-        let (kind, vel, domain) = (&p.kind, &p.vel, &self.scene.domain);
+        let (kind, vel) = (&p.kind, &p.vel);
         par_for(&mut p.pos, |i, x| {
             if kind[i] != Kind::Wall {
                 *x += vel[i] * dt;
-                domain.wrap(x);
             }
         });
     }

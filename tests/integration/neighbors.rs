@@ -64,3 +64,78 @@ fn too_short_periodic_axis_is_an_error() {
     };
     assert!(CellList::new(domain, 0.1).is_err());
 }
+
+/// Between sorts a particle that crosses a periodic face is not wrapped (the solver wraps at
+/// the sort): the scan still finds its neighbours, at their nearest image, as long as the pair
+/// was inside the support when the particles were sorted.
+#[test]
+fn particles_moved_across_a_periodic_face_keep_their_neighbours() {
+    let domain = Domain {
+        min: Vec3::zeros(),
+        max: Vec3::new(1.0, 0.6, 0.5),
+        periodic: [true, true, true],
+    };
+    let radius = 0.1;
+    // Particles on both sides of every face, close to it.
+    let mut pos = Vec::new();
+    for k in 0..400 {
+        let t = k as f64;
+        let near = |u: f64, l: f64| {
+            if u < 0.5 {
+                u * 0.06
+            } else {
+                l - (1.0 - u) * 0.06
+            }
+        };
+        pos.push(Vec3::new(
+            near((t * 0.618).fract(), 1.0),
+            near((t * 0.414).fract(), 0.6),
+            near((t * 0.732).fract(), 0.5),
+        ));
+    }
+    let mut cells = CellList::new(domain.clone(), radius).unwrap();
+    let order = cells.sort(&pos).to_vec();
+    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
+    // Every particle moves 0.02 m towards and past its nearest face along each axis.
+    let moved: Vec<Vec3> = sorted
+        .iter()
+        .map(|x| {
+            let mut y = *x;
+            for a in 0..3 {
+                let l = domain.max[a];
+                y[a] += if x[a] < 0.5 * l { -0.02 } else { 0.02 };
+            }
+            y
+        })
+        .collect();
+    let crossed = moved
+        .iter()
+        .filter(|x| !domain.contains(x) || x.x < 0.0 || x.x > 1.0);
+    assert!(
+        crossed.count() > 100,
+        "the test must move particles across the faces"
+    );
+    for i in 0..moved.len() {
+        let mut found = Vec::new();
+        cells.for_each_neighbor(i, &moved, |j, xij, r| {
+            let image = domain.separation(&moved[i], &moved[j]);
+            assert!(
+                (xij - image).norm() < 1e-12,
+                "particle {i}: {j} not at its nearest image"
+            );
+            assert!(r < radius);
+            found.push(j);
+        });
+        found.sort();
+        let expected: Vec<usize> = (0..moved.len())
+            .filter(|&j| {
+                j != i
+                    && domain.separation(&moved[i], &moved[j]).norm() < radius
+                    && domain.separation(&sorted[i], &sorted[j]).norm() < radius
+            })
+            .collect();
+        for j in expected {
+            assert!(found.contains(&j), "particle {i} lost neighbour {j}");
+        }
+    }
+}
