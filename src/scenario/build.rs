@@ -1,5 +1,6 @@
-//! Builds the particles of a scene from its validated scenario: blocks of medium on the lattice
-//! of spacing Δd (positions `min + (k + ½) Δd`), tanks of wall particles outside their inner box.
+//! Builds the particles of a scene from its validated scenario: blocks of medium on a cubic
+//! lattice of spacing Δd (positions `min + (k + ½) Δd`) or a face-centred cubic packing of the
+//! same number density, tanks of wall particles outside their inner box.
 
 use super::schema::{self, Scenario, Slip};
 use crate::kernels::CubicSpline;
@@ -79,6 +80,63 @@ fn count(len: Real, dx: Real) -> usize {
     ((len / dx) + 1e-6).floor().max(0.0) as usize
 }
 
+/// The particle sites of the block `[lo, hi]` and the volume each one stands for (m³).
+///
+/// Cubic: `lo + (k + ½) Δd`, volume Δd³. Face-centred cubic: the sites of a cubic grid of half
+/// the cube side `a = 4^(1/3) Δd` whose indices sum to an even number, volume `a³/4 = Δd³`.
+/// Along each axis the half side is stretched to fill the block with whole layers (an even
+/// number across a periodic axis, so that the packing closes on itself); the volume follows.
+/// Why fcc: under pressure a cubic lattice is not a stable packing for SPH — a compressed
+/// column rearranges once it is left alone — while the close-packed fcc stays put.
+fn lattice_sites(
+    lattice: schema::Lattice,
+    lo: Vec3,
+    hi: Vec3,
+    dx: Real,
+    periodic: [bool; 3],
+) -> (Vec<Vec3>, Real) {
+    let mut sites = Vec::new();
+    match lattice {
+        schema::Lattice::Cubic => {
+            let n: Vec<usize> = (0..3).map(|a| count(hi[a] - lo[a], dx)).collect();
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let ijk = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5);
+                        sites.push(lo + ijk * dx);
+                    }
+                }
+            }
+            (sites, dx * dx * dx)
+        }
+        schema::Lattice::Fcc => {
+            let half_side = 0.5 * 4f64.cbrt() * dx;
+            let mut n = [0usize; 3];
+            let mut step = Vec3::zeros();
+            for a in 0..3 {
+                let layers = (hi[a] - lo[a]) / half_side;
+                n[a] = if periodic[a] {
+                    2 * ((0.5 * layers).round() as usize).max(1)
+                } else {
+                    (layers.round() as usize).max(1)
+                };
+                step[a] = (hi[a] - lo[a]) / n[a] as Real;
+            }
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        if (i + j + k) % 2 == 0 {
+                            let ijk = Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5);
+                            sites.push(lo + ijk.component_mul(&step));
+                        }
+                    }
+                }
+            }
+            (sites, 2.0 * step.x * step.y * step.z)
+        }
+    }
+}
+
 impl Scene {
     pub fn build(s: &Scenario) -> Result<Scene, String> {
         let dx = s.numerics.spacing;
@@ -144,46 +202,34 @@ impl Scene {
                 .position(|m| m.name() == b.material)
                 .ok_or("unknown material")? as u16;
             let (lo, hi) = (v3(&b.min), v3(&b.max));
-            let n: Vec<usize> = (0..3).map(|a| count(hi[a] - lo[a], dx)).collect();
             let top = hi.y;
-            for k in 0..n[2] {
-                for j in 0..n[1] {
-                    for i in 0..n[0] {
-                        let x =
-                            lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
-                        let (rho, pressure, stress) = match (&water, &soil) {
-                            (Some(w), _) if b.hydrostatic => {
-                                let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
-                                (w.eos.density(ph), ph, None)
-                            }
-                            (Some(w), _) => (w.eos.rho0, 0.0, None),
-                            (None, Some(sm)) => {
-                                let mut sigma = Mat3::zeros();
-                                if b.geostatic {
-                                    let syy = -sm.rho0 * gravity.norm() * (top - x.y);
-                                    let k0 = 1.0 - sm.phi.sin();
-                                    sigma =
-                                        Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
-                                }
-                                (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
-                            }
-                            (None, None) => {
-                                return Err("a block needs a water or soil material".into())
-                            }
-                        };
-                        p.push(
-                            Kind::Medium,
-                            mat,
-                            u32::MAX,
-                            x,
-                            rho,
-                            rho * dx * dx * dx,
-                            pressure,
-                        );
-                        if let Some(sigma) = stress {
-                            p.stress.push(sigma);
-                        }
+            let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic);
+            for x in sites {
+                let (rho, pressure, stress) = match (&water, &soil) {
+                    (Some(w), _) if b.hydrostatic => {
+                        let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
+                        (w.eos.density(ph), ph, None)
                     }
+                    (Some(w), _) => (w.eos.rho0, 0.0, None),
+                    (None, Some(sm)) => {
+                        let mut sigma = Mat3::zeros();
+                        if b.geostatic {
+                            let syy = -sm.rho0 * gravity.norm() * (top - x.y);
+                            let k0 = 1.0 - sm.phi.sin();
+                            sigma = Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
+                        }
+                        (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
+                    }
+                    (None, None) => return Err("a block needs a water or soil material".into()),
+                };
+                let mass = match b.lattice {
+                    // Δd³ multiplied in turn, as cubic blocks always were (same bits).
+                    schema::Lattice::Cubic => rho * dx * dx * dx,
+                    schema::Lattice::Fcc => rho * volume,
+                };
+                p.push(Kind::Medium, mat, u32::MAX, x, rho, mass, pressure);
+                if let Some(sigma) = stress {
+                    p.stress.push(sigma);
                 }
             }
         }

@@ -204,7 +204,19 @@ pub enum GradientCorrection {
     BonetLok,
 }
 
-/// A box of medium particles on the lattice of spacing Δd.
+/// How a block's particles are packed, one particle per Δd³ either way.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Lattice {
+    /// Simple cubic, spacing Δd: positions `min + (k + ½) Δd`.
+    #[default]
+    Cubic,
+    /// Face-centred cubic of cube side `4^(1/3) Δd` (12 nearest neighbours at 1.12 Δd), its
+    /// layer spacing adjusted per axis so that whole layers fill the block.
+    Fcc,
+}
+
+/// A box of medium particles.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Block {
@@ -215,6 +227,9 @@ pub struct Block {
     pub min: [f64; 3],
     /// Upper corner (m).
     pub max: [f64; 3],
+    /// Packing of the particles: cubic (default) | fcc.
+    #[serde(default)]
+    pub lattice: Lattice,
     /// Start from the hydrostatic density of a column whose free surface is `max.y`.
     #[serde(default)]
     pub hydrostatic: bool,

@@ -9,7 +9,7 @@ use sphpms::solver::Solver;
 
 /// Mean vertical acceleration over g of the particles away from the floor and the free surface,
 /// after the first force pass.
-fn interior_acceleration(correction: &str) -> f64 {
+fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
     let dx = 0.02;
     let sets: Vec<String> = vec![
         format!("numerics.spacing={dx}"),
@@ -20,6 +20,7 @@ fn interior_acceleration(correction: &str) -> f64 {
         "walls.0.max=[0.2,0.35,0.16]".into(),
         r#"walls.0.open=["+y","-x","+x"]"#.into(),
         format!("materials.0.gradient_correction={correction}"),
+        format!("blocks.0.lattice={lattice}"),
     ];
     let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
@@ -40,8 +41,8 @@ fn interior_acceleration(correction: &str) -> f64 {
 
 #[test]
 fn gradient_correction_balances_the_hydrostatic_column() {
-    let plain = interior_acceleration("none");
-    let corrected = interior_acceleration("bonet-lok");
+    let plain = interior_acceleration("none", "cubic");
+    let corrected = interior_acceleration("bonet-lok", "cubic");
     eprintln!("interior a_y / g: plain {plain:.3e}, corrected {corrected:.3e}");
     // Plain: -(1 - 0.9817) g, plus the weak-compressibility term below. Corrected: only the
     // O(g d / c0²) term of particles of equal mass on a lattice of equal spacing whose density

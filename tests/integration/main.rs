@@ -7,6 +7,7 @@ mod determinism;
 mod fuzz_input;
 mod gradient_correction;
 mod kernel;
+mod lattice;
 mod neighbors;
 mod plots;
 mod rigid;
