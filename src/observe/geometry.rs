@@ -32,6 +32,27 @@ pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
     front
 }
 
+/// Toe of the part of the deposit at least two particle layers thick: particles are binned
+/// along x in bins of width `dx` from `back`; in the run of bins from the back wall whose
+/// highest particle lies at least 1.5 `dx` above `floor`, the far edge of the last one.
+/// Returned relative to `back` (m). A single layer of particles is below what a kernel of
+/// support 2.4 `dx` resolves as a free surface, so its run-out is reported apart.
+pub fn thick_toe(p: &Particles, material: u16, back: Real, floor: Real, dx: Real) -> Real {
+    let mut top: Vec<Real> = Vec::new();
+    for i in 0..p.len() {
+        if p.kind[i] != Kind::Medium || p.material[i] != material {
+            continue;
+        }
+        let b = ((p.pos[i].x - back) / dx).floor().max(0.0) as usize;
+        if b >= top.len() {
+            top.resize(b + 1, Real::NEG_INFINITY);
+        }
+        top[b] = top[b].max(p.pos[i].y - floor);
+    }
+    let run = top.iter().take_while(|&&y| y >= 1.5 * dx).count();
+    run as Real * dx
+}
+
 /// Height above `floor` of the free surface at `x` (m): the highest particle of `material`
 /// within `dx` of `x` horizontally, plus `dx/2`; 0 where there is none.
 pub fn surface_height(p: &Particles, material: u16, x: Real, floor: Real, dx: Real) -> Real {

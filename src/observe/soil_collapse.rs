@@ -68,6 +68,15 @@ impl Observer for SoilCollapse {
             "runout".into(),
             Metric::new(runout, "m", "final front distance from the back wall"),
         );
+        let toe = geometry::thick_toe(p, self.material, self.back, self.floor, self.dx);
+        m.insert(
+            "runout_two_layers".into(),
+            Metric::new(
+                toe,
+                "m",
+                "final toe of the deposit at least two particle layers thick, from the back wall (a single sliding layer beyond it is left out)",
+            ),
+        );
         let reference = pairs(BUI2008_SURFACE);
         let surface: Vec<(Real, Real)> = reference
             .iter()
@@ -85,6 +94,14 @@ impl Observer for SoilCollapse {
                     (runout - BUI2008_RUNOUT) / BUI2008_RUNOUT,
                     "-",
                     "(run-out - 0.44 m) / 0.44 m, Bui et al. (2008) experiment",
+                ),
+            );
+            m.insert(
+                "runout_two_layers_rel_error".into(),
+                Metric::new(
+                    (toe - BUI2008_RUNOUT) / BUI2008_RUNOUT,
+                    "-",
+                    "(two-layer toe - 0.44 m) / 0.44 m, Bui et al. (2008) experiment",
                 ),
             );
             let rms = (reference

@@ -102,3 +102,39 @@ fn with_no_friction_and_a_large_cohesion_the_soil_stays_elastic() {
     }
     assert!(dp.yield_function(&sig) < 0.0);
 }
+
+/// The two-layer toe of a deposit ends where it thins to one layer of particles; the front
+/// counts the sliding single layer too.
+#[test]
+fn the_two_layer_toe_leaves_out_a_single_sliding_layer() {
+    use sphpms::math::Vec3;
+    use sphpms::observe::geometry::{front, thick_toe};
+    use sphpms::particles::{Kind, Particles};
+    let dx = 0.01;
+    let mut p = Particles::default();
+    let mut put = |x: f64, y: f64| {
+        p.push(
+            Kind::Medium,
+            0,
+            u32::MAX,
+            Vec3::new(x, y, 0.0),
+            1.0,
+            1.0,
+            0.0,
+        )
+    };
+    for i in 0..50 {
+        let x = (i as f64 + 0.5) * dx;
+        // Three layers up to x = 0.3 m, then one layer to 0.5 m.
+        let layers = if x < 0.3 { 3 } else { 1 };
+        for j in 0..layers {
+            for _ in 0..2 {
+                put(x, (j as f64 + 0.5) * dx);
+            }
+        }
+    }
+    let toe = thick_toe(&p, 0, 0.0, 0.0, dx);
+    assert!((toe - 0.3).abs() < 1e-9, "toe {toe}");
+    let f = front(&p, 0, 0.0, dx);
+    assert!((f - 0.5).abs() < 1e-9, "front {f}");
+}
