@@ -45,7 +45,7 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
     },
-    /// Speed of a step: water, soil and soil-with-body scenes at several sizes, on the
+    /// Speed of a step: water dam break, soil, soil-with-body and periodic water-box scenes at several sizes, on the
     /// --threads count (default 2) and on 1 thread; a table, also written to OUT/bench.csv.
     Bench {
         /// Approximate particle counts of the scenes.
