@@ -181,7 +181,9 @@ impl CellList {
     }
 
     /// Calls `f(j, x_ij, r)` for every particle `j != i` with `r = |x_i - x_j| < radius`, in a
-    /// fixed order. `pos` must be the sorted positions of the last `sort`. The five cells of a
+    /// fixed order, `x_i - x_j` taken to the nearest periodic image. `pos` must be the positions
+    /// sorted by the last `sort`, possibly moved since but not wrapped across a periodic face
+    /// (the image shift comes from the cells the particles are listed in). The five cells of a
     /// row along x are contiguous in memory, so each of the 25 rows is one range (unless it
     /// wraps around a periodic x axis).
     #[inline(always)]
