@@ -123,9 +123,10 @@ pub fn studies(paper: bool) -> Vec<Study> {
             scenario: "hydrostatic-column",
             error_metric: "pressure_l2_error",
             error_label: "pressure L2 error (-)",
-            methods: [1.2, 1.5]
+            // The packing of the file (fcc) at two smoothing lengths, and the cubic lattice.
+            methods: [("fcc", 1.2), ("fcc", 1.5), ("cubic", 1.2)]
                 .iter()
-                .map(|&hf| {
+                .map(|&(lattice, hf)| {
                     let runs = hydro
                         .iter()
                         .map(|&dx| {
@@ -139,17 +140,18 @@ pub fn studies(paper: bool) -> Vec<Study> {
                             );
                             sets.push(s("numerics.h_factor", hf));
                             sets.push("domain.min=[-0.1,-0.1,0.0]".into());
+                            sets.push(format!("blocks.0.lattice={lattice}"));
                             (
                                 dx,
                                 RunSpec::new(
                                     "hydrostatic-column",
-                                    &format!("h{hf}-dd{dx:.5}"),
+                                    &format!("{lattice}-h{hf}-dd{dx:.5}"),
                                     &sets,
                                 ),
                             )
                         })
                         .collect();
-                    (format!("h = {hf} Δd"), runs)
+                    (format!("{lattice}, h = {hf} Δd"), runs)
                 })
                 .collect(),
         },
