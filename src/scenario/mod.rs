@@ -65,10 +65,16 @@ pub fn load_str(
         overrides::apply(&mut value, s)
             .map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
     }
-    let scenario: Scenario = value
-        .clone()
-        .try_into()
-        .map_err(|e: toml::de::Error| InputError::new(file, e.message().trim().to_string()))?;
+    // Through serde_path_to_error, so that a wrong type or an unknown name names its key.
+    let scenario: Scenario = serde_path_to_error::deserialize(value.clone()).map_err(
+        |e: serde_path_to_error::Error<toml::de::Error>| {
+            let message = e.inner().message().trim().replace('\n', " ");
+            match e.path().to_string().as_str() {
+                "." | "" => InputError::new(file, message),
+                key => InputError::new(file, format!("key `{key}`: {message}")),
+            }
+        },
+    )?;
     scenario.validate().map_err(|m| InputError::new(file, m))?;
     Ok((scenario, value))
 }

@@ -53,7 +53,19 @@ fn wrong_type() {
         "type",
         &dam_break_text().replace("spacing = 0.005715", "spacing = \"fine\""),
     );
-    expect_error(&["scenario", &f, "--quiet"], &[&f, "fine"]);
+    expect_error(
+        &["scenario", &f, "--quiet"],
+        &[&f, "numerics.spacing", "fine"],
+    );
+}
+
+#[test]
+fn unknown_name_of_a_choice() {
+    let f = scenario_path("hydrostatic-column").display().to_string();
+    expect_error(
+        &["scenario", &f, "--quiet", "--set", "blocks.0.lattice=hex"],
+        &[&f, "blocks[0].lattice", "hex", "fcc"],
+    );
 }
 
 #[test]
