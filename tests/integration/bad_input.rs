@@ -42,7 +42,7 @@ fn malformed_file() {
 fn unknown_key() {
     let f = with_file(
         "unknown",
-        &dam_break_text().replace("cfl = 0.2", "cfl = 0.2\nclf = 0.3"),
+        &dam_break_text().replace("[numerics]", "[numerics]\nclf = 0.3"),
     );
     expect_error(&["scenario", &f, "--quiet"], &[&f, "clf"]);
 }
