@@ -20,3 +20,17 @@ pub fn temp_dir(tag: &str) -> PathBuf {
 pub fn binary() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_sphpms"))
 }
+
+/// Overrides that turn `hydrostatic-column` into a column without side walls (periodic x and
+/// z, 0.2 x 0.3 x 0.16 m of water on a floor) at spacing `dx`; callers add their own keys.
+pub fn periodic_column(dx: f64) -> Vec<String> {
+    vec![
+        format!("numerics.spacing={dx}"),
+        "domain.min=[0.0,-0.1,0.0]".into(),
+        "domain.max=[0.2,0.5,0.16]".into(),
+        "domain.periodic=[true,false,true]".into(),
+        "blocks.0.max=[0.2,0.3,0.16]".into(),
+        "walls.0.max=[0.2,0.35,0.16]".into(),
+        r#"walls.0.open=["+y","-x","+x"]"#.into(),
+    ]
+}

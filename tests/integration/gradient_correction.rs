@@ -2,7 +2,7 @@
 //! gradient of a cubic lattice is 0.9817 of the true one, so a column started at the exact
 //! hydrostatic density is pushed down at about 1.9 % of g; with the correction the pressure
 //! gradient balances gravity. Column without side walls (periodic x and z) on a floor.
-use crate::common::scenario_path;
+use crate::common::{periodic_column, scenario_path};
 use sphpms::particles::Kind;
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
@@ -11,17 +11,9 @@ use sphpms::solver::Solver;
 /// after the first force pass.
 fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
     let dx = 0.02;
-    let sets: Vec<String> = vec![
-        format!("numerics.spacing={dx}"),
-        "domain.min=[0.0,-0.1,0.0]".into(),
-        "domain.max=[0.2,0.5,0.16]".into(),
-        "domain.periodic=[true,false,true]".into(),
-        "blocks.0.max=[0.2,0.3,0.16]".into(),
-        "walls.0.max=[0.2,0.35,0.16]".into(),
-        r#"walls.0.open=["+y","-x","+x"]"#.into(),
-        format!("materials.0.gradient_correction={correction}"),
-        format!("blocks.0.lattice={lattice}"),
-    ];
+    let mut sets = periodic_column(dx);
+    sets.push(format!("materials.0.gradient_correction={correction}"));
+    sets.push(format!("blocks.0.lattice={lattice}"));
     let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
     let mut s = Solver::new(scene, 0.2, None).unwrap();

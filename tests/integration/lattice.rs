@@ -1,7 +1,7 @@
 //! Block packings: the face-centred cubic one holds one particle per Δd³ (the mass of the
 //! block is ρ times its volume), gives every particle its 12 nearest neighbours at about
 //! 1.12 Δd, and closes on itself across a periodic axis.
-use crate::common::scenario_path;
+use crate::common::{periodic_column, scenario_path};
 use sphpms::math::Vec3;
 use sphpms::particles::Kind;
 use sphpms::scenario::{self, Scene};
@@ -9,17 +9,9 @@ use sphpms::scenario::{self, Scene};
 /// The medium particles of a hydrostatic-column block (periodic x and z) of the given packing.
 fn block(lattice: &str) -> (Scene, f64) {
     let dx = 0.02;
-    let sets: Vec<String> = vec![
-        format!("numerics.spacing={dx}"),
-        "domain.min=[0.0,-0.1,0.0]".into(),
-        "domain.max=[0.2,0.5,0.16]".into(),
-        "domain.periodic=[true,false,true]".into(),
-        "blocks.0.max=[0.2,0.3,0.16]".into(),
-        "blocks.0.hydrostatic=false".into(),
-        "walls.0.max=[0.2,0.35,0.16]".into(),
-        r#"walls.0.open=["+y","-x","+x"]"#.into(),
-        format!("blocks.0.lattice={lattice}"),
-    ];
+    let mut sets = periodic_column(dx);
+    sets.push("blocks.0.hydrostatic=false".into());
+    sets.push(format!("blocks.0.lattice={lattice}"));
     let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
     (Scene::build(&loaded.scenario).unwrap(), dx)
 }
