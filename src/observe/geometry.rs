@@ -3,6 +3,9 @@
 use crate::math::Real;
 use crate::particles::{Kind, Particles};
 
+/// Most bins a profile along x keeps (a particle farther out is ignored rather than allocated for).
+const MAX_BINS: usize = 1 << 20;
+
 /// Front of the medium particles of `material` along +x from `back`, robustly: particles are
 /// binned along x in bins of width `dx` starting at `back`; the front is the largest x (plus
 /// `dx/2`, the particle's own extent) in the run of bins that each hold at least 2 particles.
@@ -16,6 +19,9 @@ pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
         }
         let x = p.pos[i].x - back;
         let b = (x / dx).floor().max(0.0) as usize;
+        if b > MAX_BINS {
+            continue; // far spray (or a particle that left the domain): never the front
+        }
         if b >= bins.len() {
             bins.resize(b + 1, (0, 0.0));
         }
@@ -44,6 +50,9 @@ pub fn thick_toe(p: &Particles, material: u16, back: Real, floor: Real, dx: Real
             continue;
         }
         let b = ((p.pos[i].x - back) / dx).floor().max(0.0) as usize;
+        if b > MAX_BINS {
+            continue;
+        }
         if b >= top.len() {
             top.resize(b + 1, Real::NEG_INFINITY);
         }
