@@ -46,3 +46,14 @@ fn gradient_correction_balances_the_hydrostatic_column() {
         "corrected {corrected}, plain {plain}"
     );
 }
+
+/// The fcc packing's plain-gradient bias has the other sign (its first moment is 1.0205, see
+/// `kernel::first_moment_of_the_gradient_on_cubic_and_fcc_lattices`): a fresh column is pushed
+/// up, by about 1.4 % of g at this 2 cm spacing (its layers are stretched a few per cent to fit
+/// the 0.2 m periodic width).
+#[test]
+fn fcc_column_is_pushed_up_by_its_gradient_bias() {
+    let fcc = interior_acceleration("none", "fcc");
+    eprintln!("interior a_y / g, fcc, plain gradient: {fcc:.3e}");
+    assert!(fcc > 0.008 && fcc < 0.02, "fcc a_y/g = {fcc}");
+}

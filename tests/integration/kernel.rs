@@ -67,3 +67,41 @@ fn gradient_is_antisymmetric_and_the_derivative_of_w() {
     assert_eq!(k.w(0.6), 0.0);
     assert_eq!(k.grad(&Vec3::new(0.6, 0.0, 0.0), 0.6), Vec3::zeros());
 }
+
+/// `Σ_j V (x_j - x_i)_y (∇_i W_ij)_y` over lattice `sites` around particle i at the origin:
+/// the SPH gradient of the linear field `y`, so the factor by which the plain SPH gradient is
+/// off on that lattice (1 if exact).
+fn first_moment_yy(k: &CubicSpline, sites: &[Vec3], volume: f64) -> f64 {
+    sites
+        .iter()
+        .filter(|x| x.norm() > 0.0)
+        .map(|x| {
+            // x_j - x_i = x; ∇_i W_ij = x_ij F(r) with x_ij = -x.
+            let grad_y = -x.y * k.dw_dr_over_r(x.norm());
+            volume * x.y * grad_y
+        })
+        .sum()
+}
+
+#[test]
+fn first_moment_of_the_gradient_on_cubic_and_fcc_lattices() {
+    let dx = 1.0;
+    let k = CubicSpline::new(1.2 * dx);
+    let cubic: Vec<Vec3> = (-4i32..=4)
+        .flat_map(|i| (-4i32..=4).flat_map(move |j| (-4i32..=4).map(move |l| (i, j, l))))
+        .map(|(i, j, l)| Vec3::new(i as f64, j as f64, l as f64) * dx)
+        .collect();
+    // Face-centred cubic of cube side 4^(1/3) Δd (one site per Δd³): half-side grid, even sums.
+    let half = 0.5 * 4f64.cbrt() * dx;
+    let fcc: Vec<Vec3> = (-8i32..=8)
+        .flat_map(|i| (-8i32..=8).flat_map(move |j| (-8i32..=8).map(move |l| (i, j, l))))
+        .filter(|(i, j, l)| (i + j + l).rem_euclid(2) == 0)
+        .map(|(i, j, l)| Vec3::new(i as f64, j as f64, l as f64) * half)
+        .collect();
+    let m_cubic = first_moment_yy(&k, &cubic, dx * dx * dx);
+    let m_fcc = first_moment_yy(&k, &fcc, dx * dx * dx);
+    eprintln!("first moment: cubic {m_cubic:.4}, fcc {m_fcc:.4}");
+    // The plain gradient is 1.8 % too weak on the cubic lattice and 2.0 % too strong on fcc.
+    assert_relative_eq!(m_cubic, 0.9817, epsilon = 1e-4);
+    assert_relative_eq!(m_fcc, 1.0205, epsilon = 1e-4);
+}
