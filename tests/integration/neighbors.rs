@@ -11,10 +11,15 @@ fn cloud(seed: &[(f64, f64, f64)], domain: &Domain) -> Vec<Vec3> {
         .collect()
 }
 
+/// Sorts `pos` into `cells` and returns the positions in the sorted order.
+fn sorted_positions(cells: &mut CellList, pos: &[Vec3]) -> Vec<Vec3> {
+    let order = cells.sort(pos);
+    order.iter().map(|&k| pos[k as usize]).collect()
+}
+
 fn check(domain: Domain, pos: Vec<Vec3>, radius: f64) {
     let mut cells = CellList::new(domain.clone(), radius).unwrap();
-    let order = cells.sort(&pos);
-    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
+    let sorted = sorted_positions(&mut cells, &pos);
     for i in 0..sorted.len() {
         let mut found = Vec::new();
         cells.for_each_neighbor(i, &sorted, |j, xij, r| {
@@ -47,8 +52,7 @@ fn periodic_neighbours_wrap_around() {
     };
     let pos = vec![Vec3::new(0.02, 0.5, 0.5), Vec3::new(0.97, 0.5, 0.5)];
     let mut cells = CellList::new(domain, 0.1).unwrap();
-    let order = cells.sort(&pos);
-    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
+    let sorted = sorted_positions(&mut cells, &pos);
     let mut seen = Vec::new();
     cells.for_each_neighbor(0, &sorted, |j, xij, r| seen.push((j, xij.x, r)));
     assert_eq!(seen.len(), 1);
@@ -94,8 +98,7 @@ fn particles_moved_across_a_periodic_face_keep_their_neighbours() {
         ));
     }
     let mut cells = CellList::new(domain.clone(), radius).unwrap();
-    let order = cells.sort(&pos).to_vec();
-    let sorted: Vec<Vec3> = order.iter().map(|&k| pos[k as usize]).collect();
+    let sorted = sorted_positions(&mut cells, &pos);
     // Every particle moves 0.02 m towards and past its nearest face along each axis.
     let moved: Vec<Vec3> = sorted
         .iter()
