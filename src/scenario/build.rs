@@ -63,6 +63,12 @@ pub struct Scene {
     pub water: Option<WaterModel>,
     pub soil: Option<SoilModel>,
     pub slip: Slip,
+    /// Friction coefficient `tan δ` of Coulomb walls (`slip = "coulomb"`).
+    pub wall_friction: Option<Real>,
+    /// Face normal (unit, into the tank) of each wall particle by particle id, for Coulomb
+    /// walls; empty otherwise. A particle outside the inner box along two or three axes (an edge
+    /// or a corner of the tank) takes the normalised sum of its faces' normals.
+    pub wall_normal: Vec<Vec3>,
     /// Material names by index; walls are the last entry, "wall".
     pub material_names: Vec<String>,
     pub blocks: Vec<BlockInfo>,
@@ -237,8 +243,18 @@ impl Scene {
             .map(|w| w.eos.rho0)
             .or(soil.map(|s| s.rho0))
             .unwrap_or(1000.0);
+        let mut wall_normal = Vec::new();
         for t in &s.walls {
-            add_tank(&mut p, t, &domain, dx, wall_material, wall_rho);
+            wall_normal.resize(p.len(), Vec3::zeros());
+            add_tank(
+                &mut p,
+                &mut wall_normal,
+                t,
+                &domain,
+                dx,
+                wall_material,
+                wall_rho,
+            );
         }
         let mut bodies = Bodies::default();
         let mut body_motion = Vec::new();
@@ -284,6 +300,15 @@ impl Scene {
             return Err("the scene has no particles".into());
         }
         let slip = s.walls.first().map(|t| t.slip).unwrap_or_default();
+        let wall_friction = s
+            .walls
+            .first()
+            .and_then(|t| t.friction_angle)
+            .filter(|_| slip == Slip::Coulomb)
+            .map(|d| d.to_radians().tan());
+        if wall_friction.is_none() {
+            wall_normal = Vec::new();
+        }
         let blocks = s
             .blocks
             .iter()
@@ -308,6 +333,8 @@ impl Scene {
             water,
             soil,
             slip,
+            wall_friction,
+            wall_normal,
             material_names,
             blocks,
             bodies,
@@ -324,6 +351,7 @@ impl Scene {
 /// closed face (corners included); periodic axes span the domain and carry no wall.
 fn add_tank(
     p: &mut Particles,
+    normals: &mut Vec<Vec3>,
     t: &schema::Tank,
     domain: &Domain,
     dx: Real,
@@ -358,6 +386,15 @@ fn add_tank(
                 let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                 let inside = (0..3).all(|a| x[a] > inner_lo[a] && x[a] < inner_hi[a]);
                 if !inside {
+                    let mut n = Vec3::zeros();
+                    for a in 0..3 {
+                        if x[a] < inner_lo[a] {
+                            n[a] = 1.0;
+                        } else if x[a] > inner_hi[a] {
+                            n[a] = -1.0;
+                        }
+                    }
+                    normals.push(n.normalize());
                     p.push(
                         Kind::Wall,
                         material,

@@ -283,9 +283,12 @@ pub struct Tank {
     /// Faces without a wall, from "-x", "+x", "-y", "+y", "-z", "+z".
     #[serde(default)]
     pub open: Vec<String>,
-    /// free-slip or no-slip.
+    /// free-slip, no-slip, or coulomb (soil only: Coulomb friction with `friction_angle`).
     #[serde(default)]
     pub slip: Slip,
+    /// Wall friction angle δ (degrees) of `slip = "coulomb"`: friction coefficient tan δ.
+    #[serde(default)]
+    pub friction_angle: Option<f64>,
 }
 
 fn default_collapse_reference() -> String {
@@ -302,6 +305,9 @@ pub enum Slip {
     #[default]
     FreeSlip,
     NoSlip,
+    /// Soil on a rough wall: the normal push of the free-slip wall, and Coulomb friction
+    /// (`physics::soil::wall_friction_coulomb`) in place of its shear.
+    Coulomb,
 }
 
 /// A measurement recorded at every output step, with its metrics and figures.

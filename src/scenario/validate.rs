@@ -278,6 +278,33 @@ impl Scenario {
             if t.layers == 0 {
                 return Err(format!("key `{key}.layers` = 0: must be at least 1"));
             }
+            let soil = self
+                .materials
+                .iter()
+                .any(|m| matches!(m, Material::Soil(_)));
+            match (t.slip, t.friction_angle) {
+                (Slip::Coulomb, None) => {
+                    return Err(format!(
+                        "key `{key}.friction_angle`: missing, `slip = \"coulomb\"` needs the wall friction angle (degrees)"
+                    ))
+                }
+                (Slip::Coulomb, Some(d)) if !(d.is_finite() && (0.0..90.0).contains(&d)) => {
+                    return Err(format!(
+                        "key `{key}.friction_angle` = {d}: must be from 0 to below 90 degrees"
+                    ))
+                }
+                (Slip::Coulomb, Some(_)) if !soil => {
+                    return Err(format!(
+                        "key `{key}.slip` = \"coulomb\": Coulomb walls are for soil scenes"
+                    ))
+                }
+                (Slip::FreeSlip | Slip::NoSlip, Some(d)) => {
+                    return Err(format!(
+                        "key `{key}.friction_angle` = {d}: only a `slip = \"coulomb\"` wall takes a friction angle"
+                    ))
+                }
+                _ => {}
+            }
             for f in &t.open {
                 if !["-x", "+x", "-y", "+y", "-z", "+z"].contains(&f.as_str()) {
                     return Err(format!(
@@ -317,8 +344,15 @@ impl Scenario {
                 })
                 .product::<f64>();
         }
-        if self.walls.windows(2).any(|w| w[0].slip != w[1].slip) {
-            return Err("key `walls`: all tanks of a scene must share one `slip`".into());
+        if self
+            .walls
+            .windows(2)
+            .any(|w| w[0].slip != w[1].slip || w[0].friction_angle != w[1].friction_angle)
+        {
+            return Err(
+                "key `walls`: all tanks of a scene must share one `slip` (and `friction_angle`)"
+                    .into(),
+            );
         }
         if estimate > 5.0e7 {
             return Err(format!("key `numerics.spacing` = {dx}: the scene would have about {estimate:.0} particles (limit 5e7)"));

@@ -291,7 +291,7 @@ impl Solver {
         match stage {
             Stage::Sort => self.sort(),
             Stage::Walls => self.walls(),
-            Stage::Force => self.force_pass(),
+            Stage::Force => self.force_pass(self.last_dt),
             Stage::Continuity => self.continuity(0.0),
         }
     }
@@ -306,7 +306,8 @@ impl Solver {
         Fields {
             kernel: self.scene.kernel,
             gravity: self.scene.gravity,
-            no_slip: self.scene.slip == Slip::NoSlip,
+            // Coulomb walls are no-slip walls whose shear the soil pass replaces by friction.
+            no_slip: matches!(self.scene.slip, Slip::NoSlip | Slip::Coulomb),
             kind: &p.kind,
             pos: &p.pos,
             vel: &p.vel,
@@ -328,7 +329,7 @@ impl Solver {
         }
     }
 
-    fn soil_view(&self, s: SoilModel) -> SoilView<'_> {
+    fn soil_view(&self, s: SoilModel, dt: Real) -> SoilView<'_> {
         let p = &self.scene.particles;
         SoilView {
             f: self.fields(),
@@ -336,6 +337,9 @@ impl Solver {
             w_dx: self.scene.kernel.w(self.scene.dx),
             stress: &p.stress,
             art: &self.art,
+            wall_friction: self.scene.wall_friction.map(|mu| (mu, dt)),
+            wall_normal: &self.scene.wall_normal,
+            id: &p.id,
         }
     }
 
@@ -514,7 +518,7 @@ impl Solver {
         self.sort();
         self.walls();
         // Stage 4.
-        self.force_pass();
+        self.force_pass(dt);
         {
             let p = &mut self.scene.particles;
             let (kind, acc) = (&p.kind, &self.acc);
@@ -565,8 +569,9 @@ impl Solver {
         );
     }
 
-    /// Stage 4's pass: accelerations of every medium and body particle.
-    fn force_pass(&mut self) {
+    /// Stage 4's pass: accelerations of every medium and body particle (`dt`: the step they
+    /// will be applied over, which bounds the Coulomb walls' friction).
+    fn force_pass(&mut self, dt: Real) {
         let mut acc = std::mem::take(&mut self.acc);
         let mut pairs = std::mem::take(&mut self.pairs);
         match self.medium {
@@ -620,7 +625,7 @@ impl Solver {
                         }
                     });
                 }
-                let (view, cells) = (self.soil_view(s), &self.cells);
+                let (view, cells) = (self.soil_view(s, dt), &self.cells);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if view.f.kind[i] != Kind::Wall {
                         soil_acceleration(&view, cells, i)

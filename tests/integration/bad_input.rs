@@ -190,3 +190,41 @@ fn a_closed_stdout_is_not_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(0), "{err}");
 }
+
+#[test]
+fn coulomb_walls_need_a_friction_angle_and_soil() {
+    expect_error(
+        &[
+            "scenario",
+            "soil-collapse",
+            "--quiet",
+            "--set",
+            "walls.0.slip=coulomb",
+        ],
+        &["soil-collapse.toml", "walls[0].friction_angle", "missing"],
+    );
+    expect_error(
+        &[
+            "scenario",
+            "soil-collapse",
+            "--quiet",
+            "--set",
+            "walls.0.slip=coulomb",
+            "--set",
+            "walls.0.friction_angle=95",
+        ],
+        &["walls[0].friction_angle", "95"],
+    );
+    expect_error(
+        &[
+            "scenario",
+            "dam-break",
+            "--quiet",
+            "--set",
+            "walls.0.slip=coulomb",
+            "--set",
+            "walls.0.friction_angle=20",
+        ],
+        &["walls[0].slip", "soil"],
+    );
+}

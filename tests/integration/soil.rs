@@ -138,3 +138,142 @@ fn the_two_layer_toe_leaves_out_a_single_sliding_layer() {
     let f = front(&p, 0, 0.0, dx);
     assert!((f - 0.5).abs() < 1e-9, "front {f}");
 }
+
+mod coulomb_wall {
+    use sphpms::math::Vec3;
+    use sphpms::particles::Kind;
+    use sphpms::physics::soil::wall_friction_coulomb::CoulombWall;
+    use sphpms::scenario::{self, Scene};
+    use sphpms::solver::Solver;
+
+    const G: f64 = 9.81;
+
+    fn floor(a_w: Vec3) -> CoulombWall {
+        let mut w = CoulombWall::default();
+        w.add(&(a_w * 0.5), &Vec3::y());
+        w.add(&(a_w * 0.5), &Vec3::y());
+        w
+    }
+
+    #[test]
+    fn a_particle_sliding_on_a_floor_decelerates_at_mu_g_and_keeps_the_normal_push() {
+        // The floor pushes up with g and (for Coulomb, wrongly) along x; the particle slides at
+        // 1 m/s along x: the push stays, the shear becomes -μ g along x.
+        let w = floor(Vec3::new(0.3, G, 0.0));
+        let a = w.acceleration(Vec3::new(1.0, -G * 1e-4, 0.0), 0.5, 1e-4);
+        assert!((a.y - G).abs() < 1e-12, "{a}");
+        assert!((a.x + 0.5 * G).abs() < 1e-9, "{a}");
+        assert_eq!(a.z, 0.0);
+    }
+
+    #[test]
+    fn friction_stops_a_slow_slip_within_the_step_but_never_reverses_it() {
+        let dt = 1e-3;
+        let a = floor(Vec3::new(0.0, G, 0.0)).acceleration(Vec3::new(1e-3, 0.0, 0.0), 0.5, dt);
+        let v_t = 1e-3 + a.x * dt;
+        assert!(
+            v_t.abs() < 1e-15,
+            "tangential velocity after the step {v_t}"
+        );
+    }
+
+    #[test]
+    fn a_wall_that_does_not_push_gives_no_friction() {
+        let a = floor(Vec3::new(0.0, -1.0, 0.0)).acceleration(Vec3::new(1.0, 0.0, 0.0), 0.5, 1e-4);
+        assert_eq!(a, Vec3::new(0.0, -1.0, 0.0));
+    }
+
+    #[test]
+    fn in_a_corner_each_face_keeps_its_own_push() {
+        // A floor pair pushing up and a back-wall pair pushing along +x, each with some shear:
+        // both pushes stay whole (a blended normal would lose part of the floor's support).
+        let mut w = CoulombWall::default();
+        w.add(&Vec3::new(0.2, G, 0.0), &Vec3::y());
+        w.add(&Vec3::new(2.0, 0.4, 0.0), &Vec3::x());
+        let a = w.acceleration(Vec3::zeros(), 0.5, 1e-4);
+        assert_eq!(a, Vec3::new(2.0, G, 0.0));
+    }
+
+    /// A soil layer 4 particles thick, periodic along x and z, on a Coulomb floor of friction
+    /// angle `delta`, sliding at 0.5 m/s along x: its mean velocity after 0.05 s.
+    fn sliding_layer(delta: f64) -> f64 {
+        let text = format!(
+            r#"
+name = "sliding-layer"
+description = "soil layer sliding on a Coulomb floor"
+[numerics]
+spacing = 0.01
+end_time = 1.0
+output_interval = 0.1
+[domain]
+min = [0.0, -0.04, 0.0]
+max = [0.2, 0.1, 0.06]
+periodic = [true, false, true]
+[[materials]]
+model = "soil"
+name = "sand"
+density = 1800.0
+young_modulus = 5.0e6
+poisson_ratio = 0.3
+friction_angle = 30.0
+cohesion = 0.0
+[[blocks]]
+name = "layer"
+material = "sand"
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.04, 0.06]
+geostatic = true
+[[walls]]
+min = [0.0, 0.0, 0.0]
+max = [0.2, 0.1, 0.06]
+open = ["+y"]
+slip = "coulomb"
+friction_angle = {delta}
+"#
+        );
+        let (sc, _) = scenario::load_str(&text, "sliding-layer.toml", &[]).unwrap();
+        let mut scene = Scene::build(&sc).unwrap();
+        for (v, k) in scene.particles.vel.iter_mut().zip(&scene.particles.kind) {
+            if *k != Kind::Wall {
+                *v = Vec3::new(0.5, 0.0, 0.0);
+            }
+        }
+        let mut s = Solver::new(scene, 0.2, None).unwrap();
+        while s.time < 0.05 {
+            s.step(0.05 - s.time).unwrap();
+        }
+        let p = &s.scene.particles;
+        let (mut mv, mut m) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Wall {
+                mv += p.mass[i] * p.vel[i].x;
+                m += p.mass[i];
+            }
+        }
+        mv / m
+    }
+
+    #[test]
+    fn a_frictionless_coulomb_floor_keeps_the_layers_momentum() {
+        // Only wall pairs can change the layer's total momentum along x, and with δ = 0 their
+        // shear is dropped whole (a no-slip floor would brake the layer through its viscosity).
+        let v = sliding_layer(0.0);
+        assert!(
+            (v - 0.5).abs() < 1e-12,
+            "mean velocity {v} m/s, started at 0.5"
+        );
+    }
+
+    #[test]
+    fn a_layer_sliding_on_a_coulomb_floor_decelerates_at_tan_delta_g() {
+        let delta: f64 = 20.0;
+        let v = sliding_layer(delta);
+        let decel = (0.5 - v) / 0.05;
+        let expected = delta.to_radians().tan() * G;
+        eprintln!("deceleration {decel:.4} m/s^2, tan(δ) g = {expected:.4}");
+        assert!(
+            (decel / expected - 1.0).abs() < 0.1,
+            "deceleration {decel:.3} m/s², tan δ g = {expected:.3}"
+        );
+    }
+}

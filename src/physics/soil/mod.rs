@@ -2,3 +2,4 @@
 pub mod artificial_stress_monaghan2000;
 pub mod drucker_prager_bui2008;
 pub mod rates;
+pub mod wall_friction_coulomb;

@@ -4,11 +4,15 @@
 //! - continuity, seed eq. (7), and the velocity gradient `L_i = Σ_j V_j (v_j - v_i) ⊗ ∇_i W_ij`
 //!   that drives the stress rate of `drucker_prager_bui2008`.
 //!   Free-slip walls are left out of `L` (they would impose a shear); no-slip walls enter with
-//!   their ghost velocity.
+//!   their ghost velocity;
+//! - Coulomb walls (`slip = "coulomb"`) are no-slip walls in `L` and the viscosity, but their
+//!   pairs' acceleration goes through `wall_friction_coulomb` (normal push kept, shear replaced
+//!   by friction).
 
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::CellList;
 use crate::particles::Kind;
+use crate::physics::soil::wall_friction_coulomb::CoulombWall;
 use crate::physics::viscosity::monaghan_pi;
 use crate::physics::Fields;
 use crate::scenario::build::SoilModel;
@@ -22,6 +26,11 @@ pub struct SoilView<'a> {
     pub stress: &'a [Mat3],
     /// Artificial stress `R_i` per particle; empty when switched off.
     pub art: &'a [Mat3],
+    /// Friction coefficient of Coulomb walls, and the step (s) their friction may stop a slip in.
+    pub wall_friction: Option<(Real, Real)>,
+    /// Face normal of each wall particle by particle id (Coulomb walls only, else empty).
+    pub wall_normal: &'a [Vec3],
+    pub id: &'a [u32],
 }
 
 /// Momentum of soil particle `i`, and its in-support neighbour count.
@@ -34,6 +43,8 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
     let with_art = !v.art.is_empty();
     let n_exp = s.art_exponent;
     let mut acc = Vec3::zeros();
+    let coulomb = v.wall_friction.is_some();
+    let mut walls = CoulombWall::default();
     let mut pairs = 0u32;
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         pairs += 1;
@@ -61,9 +72,18 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
             let f = (v.f.kernel.w(r) / v.w_dx).powf(n_exp);
             t += (v.art[i] + v.art[j]) * f;
         }
-        acc += t * v.f.kernel.grad(&xij, r) * v.f.mass[j];
+        let grad = v.f.kernel.grad(&xij, r);
+        if coulomb && v.f.kind[j] == Kind::Wall {
+            walls.add(&(t * grad * v.f.mass[j]), &v.wall_normal[v.id[j] as usize]);
+        } else {
+            acc += t * grad * v.f.mass[j];
+        }
     });
-    (acc + v.f.gravity, pairs)
+    let mut a = acc + v.f.gravity;
+    if let Some((mu, dt)) = v.wall_friction {
+        a += walls.acceleration(vi + a * dt, mu, dt);
+    }
+    (a, pairs)
 }
 
 /// `(Dρ/Dt, L)` of soil particle `i` with the current velocities.
