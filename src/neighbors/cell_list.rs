@@ -6,6 +6,7 @@
 //! candidates per particle for the same neighbours (the sphere of support is `4.2 r³`).
 
 use crate::math::{Real, Vec3};
+use std::mem::MaybeUninit;
 
 /// Most cells a grid may have (4 bytes each).
 pub const MAX_CELLS: usize = 1 << 26;
@@ -188,25 +189,26 @@ impl CellList {
     /// wraps around a periodic x axis).
     #[inline(always)]
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
-        let mut ranges = [Range::EMPTY; 125];
-        let n = self.ranges(i, &mut ranges);
-        self.scan(i, pos, &ranges[..n], &mut f);
+        let mut stencil = Stencil::new();
+        self.ranges(i, &mut stencil);
+        self.scan(i, pos, stencil.as_slice(), &mut f);
     }
 
     /// Whether any particle counted by `prefix` lies in the cells around particle `i`'s:
     /// `prefix[k]` is how many of the sorted particles before `k` are counted (length n + 1).
     /// A quick test over the stencil's ranges, without visiting the particles.
     pub fn any_in_stencil(&self, i: usize, prefix: &[u32]) -> bool {
-        let mut ranges = [Range::EMPTY; 125];
-        let n = self.ranges(i, &mut ranges);
-        ranges[..n]
+        let mut stencil = Stencil::new();
+        self.ranges(i, &mut stencil);
+        stencil
+            .as_slice()
             .iter()
             .any(|r| prefix[r.end as usize] > prefix[r.start as usize])
     }
 
     /// The stencil ranges of particle `i` (see `stencil_ranges`), for this domain's periodicity.
     #[inline(always)]
-    fn ranges(&self, i: usize, ranges: &mut [Range; 125]) -> usize {
+    fn ranges(&self, i: usize, ranges: &mut Stencil) {
         if self.domain.periodic.iter().any(|&p| p) {
             self.stencil_ranges::<true>(i, ranges)
         } else {
@@ -214,18 +216,16 @@ impl CellList {
         }
     }
 
-    /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order;
-    /// returns how many of `ranges` it filled (at most 125, when a periodic x axis wraps).
+    /// The ranges of sorted particles in the cells around particle `i`'s, in visiting order.
     /// A range reached across a periodic face carries the image shift of its cells.
     #[inline(always)]
-    fn stencil_ranges<const PERIODIC: bool>(&self, i: usize, ranges: &mut [Range; 125]) -> usize {
+    fn stencil_ranges<const PERIODIC: bool>(&self, i: usize, ranges: &mut Stencil) {
         let ci = self.cell_of[i] as usize;
         let nx = self.dims[0];
         let c = [ci % nx, (ci / nx) % self.dims[1], ci / (nx * self.dims[1])];
         let reach = REACH as i64;
         let x_wraps = PERIODIC && self.domain.periodic[0] && (c[0] < REACH || c[0] + REACH >= nx);
         let (x_lo, x_hi) = (c[0].saturating_sub(REACH), (c[0] + REACH).min(nx - 1));
-        let mut n = 0;
         for dz in -reach..=reach {
             let Some((z, sz)) = self.neighbor_coord(c[2], dz, 2) else {
                 continue;
@@ -238,27 +238,24 @@ impl CellList {
                     for dx in -reach..=reach {
                         if let Some((x, sx)) = self.neighbor_coord(c[0], dx, 0) {
                             let cell = self.cell_index([x, y, z]);
-                            ranges[n] = Range {
+                            ranges.push(Range {
                                 start: self.cell_start[cell],
                                 end: self.cell_start[cell + 1],
                                 shift: Vec3::new(sx, sy, sz),
-                            };
-                            n += 1;
+                            });
                         }
                     }
                 } else {
                     let first = self.cell_index([x_lo, y, z]);
                     let last = self.cell_index([x_hi, y, z]);
-                    ranges[n] = Range {
+                    ranges.push(Range {
                         start: self.cell_start[first],
                         end: self.cell_start[last + 1],
                         shift: Vec3::new(0.0, sy, sz),
-                    };
-                    n += 1;
+                    });
                 }
             }
         }
-        n
     }
 
     // One call site of `f` (the ranges are gathered first, the periodic images are a shift
@@ -319,10 +316,32 @@ struct Range {
     shift: Vec3,
 }
 
-impl Range {
-    const EMPTY: Range = Range {
-        start: 0,
-        end: 0,
-        shift: Vec3::new(0.0, 0.0, 0.0),
-    };
+/// The ranges of one particle's stencil in visiting order: at most 125, when a periodic x
+/// axis wraps (else 25). Left uninitialised past the filled ones: zeroing the 4 KB per particle
+/// and pass cost 3 % of a step.
+struct Stencil {
+    ranges: [MaybeUninit<Range>; 125],
+    n: usize,
+}
+
+impl Stencil {
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            ranges: [const { MaybeUninit::uninit() }; 125],
+            n: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, r: Range) {
+        self.ranges[self.n].write(r);
+        self.n += 1;
+    }
+
+    #[inline(always)]
+    fn as_slice(&self) -> &[Range] {
+        // SAFETY: the first `n` entries were written by `push`, and `Range` is `Copy`.
+        unsafe { std::slice::from_raw_parts(self.ranges.as_ptr().cast::<Range>(), self.n) }
+    }
 }

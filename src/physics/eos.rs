@@ -22,7 +22,7 @@ impl Tait {
     /// Pressure from density (Pa).
     #[inline]
     pub fn pressure(&self, rho: Real) -> Real {
-        self.b() * ((rho / self.rho0).powf(self.gamma) - 1.0)
+        self.b() * (pow(rho / self.rho0, self.gamma) - 1.0)
     }
 
     /// Density from pressure, the inverse of [`Tait::pressure`] (kg/m³).
@@ -34,6 +34,17 @@ impl Tait {
     /// Sound speed at density ρ: `c = c0 (ρ/ρ0)^((γ-1)/2)` (m/s).
     #[inline]
     pub fn sound_speed(&self, rho: Real) -> Real {
-        self.c0 * (rho / self.rho0).powf(0.5 * (self.gamma - 1.0))
+        self.c0 * pow(rho / self.rho0, 0.5 * (self.gamma - 1.0))
+    }
+}
+
+/// `x^e`, by repeated multiplication when `e` is a small whole number (γ = 7 gives `x^7` and
+/// `x^3`): `powf` was 3-4 % of a water step. The two differ by round-off only.
+#[inline]
+fn pow(x: Real, e: Real) -> Real {
+    if e.fract() == 0.0 && e.abs() <= 16.0 {
+        x.powi(e as i32)
+    } else {
+        x.powf(e)
     }
 }
