@@ -243,18 +243,15 @@ impl Scene {
             .map(|w| w.eos.rho0)
             .or(soil.map(|s| s.rho0))
             .unwrap_or(1000.0);
+        // Face normals only for Coulomb walls (24 bytes a particle, so not built otherwise).
+        let coulomb = s.walls.iter().any(|t| t.slip == Slip::Coulomb);
         let mut wall_normal = Vec::new();
         for t in &s.walls {
-            wall_normal.resize(p.len(), Vec3::zeros());
-            add_tank(
-                &mut p,
-                &mut wall_normal,
-                t,
-                &domain,
-                dx,
-                wall_material,
-                wall_rho,
-            );
+            let normals = coulomb.then(|| {
+                wall_normal.resize(p.len(), Vec3::zeros());
+                &mut wall_normal
+            });
+            add_tank(&mut p, normals, t, &domain, dx, wall_material, wall_rho);
         }
         let mut bodies = Bodies::default();
         let mut body_motion = Vec::new();
@@ -306,9 +303,6 @@ impl Scene {
             .and_then(|t| t.friction_angle)
             .filter(|_| slip == Slip::Coulomb)
             .map(|d| d.to_radians().tan());
-        if wall_friction.is_none() {
-            wall_normal = Vec::new();
-        }
         let blocks = s
             .blocks
             .iter()
@@ -351,7 +345,7 @@ impl Scene {
 /// closed face (corners included); periodic axes span the domain and carry no wall.
 fn add_tank(
     p: &mut Particles,
-    normals: &mut Vec<Vec3>,
+    mut normals: Option<&mut Vec<Vec3>>,
     t: &schema::Tank,
     domain: &Domain,
     dx: Real,
@@ -386,15 +380,17 @@ fn add_tank(
                 let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                 let inside = (0..3).all(|a| x[a] > inner_lo[a] && x[a] < inner_hi[a]);
                 if !inside {
-                    let mut n = Vec3::zeros();
-                    for a in 0..3 {
-                        if x[a] < inner_lo[a] {
-                            n[a] = 1.0;
-                        } else if x[a] > inner_hi[a] {
-                            n[a] = -1.0;
+                    if let Some(normals) = normals.as_deref_mut() {
+                        let mut n = Vec3::zeros();
+                        for a in 0..3 {
+                            if x[a] < inner_lo[a] {
+                                n[a] = 1.0;
+                            } else if x[a] > inner_hi[a] {
+                                n[a] = -1.0;
+                            }
                         }
+                        normals.push(n.normalize());
                     }
-                    normals.push(n.normalize());
                     p.push(
                         Kind::Wall,
                         material,

@@ -193,15 +193,17 @@ fn a_closed_stdout_is_not_a_panic() {
 
 #[test]
 fn coulomb_walls_need_a_friction_angle_and_soil() {
+    let text = std::fs::read_to_string(scenario_path("soil-collapse")).unwrap();
+    let without: String = text
+        .lines()
+        .filter(|l| !l.contains("wall friction angle"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(without.contains("slip = \"coulomb\"") && without.len() < text.len());
+    let f = with_file("coulomb-angle", &without);
     expect_error(
-        &[
-            "scenario",
-            "soil-collapse",
-            "--quiet",
-            "--set",
-            "walls.0.slip=coulomb",
-        ],
-        &["soil-collapse.toml", "walls[0].friction_angle", "missing"],
+        &["scenario", &f, "--quiet"],
+        &[&f, "walls[0].friction_angle", "missing"],
     );
     expect_error(
         &[
