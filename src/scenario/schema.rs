@@ -286,7 +286,8 @@ pub struct Tank {
     /// free-slip, no-slip, or coulomb (soil only: Coulomb friction with `friction_angle`).
     #[serde(default)]
     pub slip: Slip,
-    /// Wall friction angle δ (degrees) of `slip = "coulomb"`: friction coefficient tan δ.
+    /// Wall friction angle δ (degrees) of `slip = "coulomb"`: friction coefficient tan δ. The
+    /// other slips ignore it (so `--set walls.0.slip=no-slip` compares floors on one file).
     #[serde(default)]
     pub friction_angle: Option<f64>,
 }

@@ -298,11 +298,6 @@ impl Scenario {
                         "key `{key}.slip` = \"coulomb\": Coulomb walls are for soil scenes"
                     ))
                 }
-                (Slip::FreeSlip | Slip::NoSlip, Some(d)) => {
-                    return Err(format!(
-                        "key `{key}.friction_angle` = {d}: only a `slip = \"coulomb\"` wall takes a friction angle"
-                    ))
-                }
                 _ => {}
             }
             for f in &t.open {
