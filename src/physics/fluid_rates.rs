@@ -52,7 +52,7 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
         pairs += 1;
         let rhoj = v.f.rho[j];
         let mut coef = pi_term + v.p_rho2[j];
-        if v.f.kind[j] != Kind::Wall || v.f.no_slip {
+        if v.f.kind[j] != Kind::Wall || v.f.wall_ghosts {
             let vij = vi - v.f.visc_vel[j];
             coef += monaghan_pi(
                 w.alpha,

@@ -15,8 +15,10 @@ use crate::particles::Kind;
 pub struct Fields<'a> {
     pub kernel: CubicSpline,
     pub gravity: Vec3,
-    /// No-slip walls (viscosity with the ghost velocity) rather than free-slip.
-    pub no_slip: bool,
+    /// Walls enter the viscosity (and the soil's velocity gradient) with their ghost velocity
+    /// `visc_vel`: no-slip and Coulomb walls, and soil's free-slip walls (whose ghost mirrors
+    /// only the normal velocity); water's free-slip walls stay out of the viscosity.
+    pub wall_ghosts: bool,
     pub kind: &'a [Kind],
     pub pos: &'a [Vec3],
     pub vel: &'a [Vec3],

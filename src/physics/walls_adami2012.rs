@@ -59,6 +59,22 @@ impl WallSums {
         ((self.p_w + gravity.dot(&self.rho_x_w)) / self.w).max(0.0)
     }
 
+    /// Free-slip ghost of a soil wall particle with face normal `n`: the extrapolated velocity
+    /// and stress mirrored in the wall's plane, `R ṽ_w` and `R σ_w R` with `R = I - 2 n nᵀ`:
+    /// the normal velocity and the normal-tangential shear change sign, so a soil particle
+    /// approaching the wall is compressed through its velocity gradient, and the pair sums give
+    /// no shear along the wall. (Leaving the wall out of `L` instead let nothing compress a
+    /// particle falling onto it: on the soil collapse one passed through the floor.)
+    pub fn mirrored(&self, gravity: &Vec3, n: &Vec3) -> (Vec3, Mat3) {
+        let r = Mat3::identity() - n * n.transpose() * 2.0;
+        let v = if self.w <= 0.0 {
+            Vec3::zeros()
+        } else {
+            r * (self.v_w / self.w)
+        };
+        (v, r * self.stress(gravity) * r)
+    }
+
     /// Ghost velocity for a no-slip fixed wall: `-ṽ_w` (wall velocity zero).
     pub fn no_slip_velocity(&self) -> Vec3 {
         if self.w <= 0.0 {

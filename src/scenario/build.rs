@@ -65,8 +65,8 @@ pub struct Scene {
     pub slip: Slip,
     /// Friction coefficient `tan δ` of Coulomb walls (`slip = "coulomb"`).
     pub wall_friction: Option<Real>,
-    /// Face normal (unit, into the tank) of each wall particle by particle id, for Coulomb
-    /// walls; empty otherwise. A particle outside the inner box along two or three axes (an edge
+    /// Face normal (unit, into the tank) of each wall particle by particle id, for soil's
+    /// Coulomb and free-slip walls; empty otherwise. A particle outside the inner box along two or three axes (an edge
     /// or a corner of the tank) takes the normalised sum of its faces' normals.
     pub wall_normal: Vec<Vec3>,
     /// Material names by index; walls are the last entry, "wall".
@@ -243,11 +243,11 @@ impl Scene {
             .map(|w| w.eos.rho0)
             .or(soil.map(|s| s.rho0))
             .unwrap_or(1000.0);
-        // Face normals only for Coulomb walls (24 bytes a particle, so not built otherwise).
-        let coulomb = s.walls.iter().any(|t| t.slip == Slip::Coulomb);
+        // Face normals for soil's Coulomb and free-slip walls only (24 bytes a particle).
+        let normals_needed = soil.is_some() && s.walls.iter().any(|t| t.slip != Slip::NoSlip);
         let mut wall_normal = Vec::new();
         for t in &s.walls {
-            let normals = coulomb.then(|| {
+            let normals = normals_needed.then(|| {
                 wall_normal.resize(p.len(), Vec3::zeros());
                 &mut wall_normal
             });

@@ -306,8 +306,10 @@ impl Solver {
         Fields {
             kernel: self.scene.kernel,
             gravity: self.scene.gravity,
-            // Coulomb walls are no-slip walls whose shear the soil pass replaces by friction.
-            no_slip: matches!(self.scene.slip, Slip::NoSlip | Slip::Coulomb),
+            // Coulomb walls are no-slip walls whose shear the soil pass replaces by friction;
+            // soil's free-slip walls show a mirrored ghost (`walls`).
+            wall_ghosts: self.scene.slip != Slip::FreeSlip
+                || matches!(self.medium, Medium::Soil(_)),
             kind: &p.kind,
             pos: &p.pos,
             vel: &p.vel,
@@ -355,6 +357,11 @@ impl Solver {
         let (kind, pos, vel, rho, pr, stress) =
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         let slots = &self.wall_slots;
+        let (free_slip, wall_normal, id) = (
+            self.scene.slip == Slip::FreeSlip,
+            &self.scene.wall_normal,
+            &p.id,
+        );
         let medium = self.medium;
         let medium_before = &self.medium_before;
         par_map(&mut self.wall_state, |k| {
@@ -383,9 +390,13 @@ impl Solver {
                     }
                 }
                 Medium::Soil(_) => {
-                    let stress = s.stress(&gravity);
+                    let (visc_vel, stress) = if free_slip {
+                        s.mirrored(&gravity, &wall_normal[id[i] as usize])
+                    } else {
+                        (s.no_slip_velocity(), s.stress(&gravity))
+                    };
                     WallState {
-                        visc_vel: s.no_slip_velocity(),
+                        visc_vel,
                         pressure: -stress.trace() / 3.0,
                         rho: 0.0,
                         stress,

@@ -277,3 +277,30 @@ friction_angle = {delta}
         );
     }
 }
+
+#[test]
+fn a_soil_collapse_on_a_free_slip_floor_stays_in_its_tank() {
+    // Free-slip soil walls mirror the velocity and the stress in the wall's plane. When they
+    // were instead left out of the velocity gradient, nothing compressed a particle falling
+    // onto them: at 1 cm this collapse lost a particle through the floor at 0.157 s.
+    use sphpms::scenario::{self, Scene};
+    use sphpms::solver::Solver;
+    let sets: Vec<String> = [
+        "walls.0.slip=free-slip",
+        "numerics.spacing=0.01",
+        "domain.min=[-0.08,-0.08,0.0]",
+        "domain.max=[0.7,0.2,0.08]",
+        "blocks.0.max=[0.2,0.1,0.08]",
+        "walls.0.max=[0.6,0.15,0.08]",
+    ]
+    .map(String::from)
+    .to_vec();
+    let loaded = scenario::load(&crate::common::scenario_path("soil-collapse"), &sets).unwrap();
+    let scene = Scene::build(&loaded.scenario).unwrap();
+    let mut s = Solver::new(scene, loaded.scenario.numerics.cfl, None).unwrap();
+    while s.time < 0.2 {
+        if let Err(e) = s.step(0.2 - s.time) {
+            panic!("blew up: {e:?}");
+        }
+    }
+}

@@ -3,8 +3,10 @@
 //!   artificial stress: `a_i = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² - Π_ij I + f_ij^n (R_i + R_j))·∇_i W_ij + g`;
 //! - continuity, seed eq. (7), and the velocity gradient `L_i = Σ_j V_j (v_j - v_i) ⊗ ∇_i W_ij`
 //!   that drives the stress rate of `drucker_prager_bui2008`.
-//!   Free-slip walls are left out of `L` (they would impose a shear); no-slip walls enter with
-//!   their ghost velocity;
+//!   Walls enter `L` and the viscosity with their ghost velocity: no-slip walls `-ṽ_w`,
+//!   free-slip walls the mirror image `ṽ_w - 2 (ṽ_w·n) n` (so a particle falling onto the wall
+//!   is compressed, one sliding along it is not sheared) with the extrapolated stress reflected
+//!   too (`walls_adami2012::WallSums::mirrored`);
 //! - Coulomb walls (`slip = "coulomb"`) are no-slip walls in `L` and the viscosity, but their
 //!   pairs' acceleration goes through `wall_friction_coulomb` (normal push kept, shear replaced
 //!   by friction).
@@ -51,7 +53,7 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
         let rhoj = v.f.rho[j];
         // One division, not nine: σ_j / ρ_j² as σ_j (1/ρ_j²).
         let mut t = si + v.stress[j] * (1.0 / (rhoj * rhoj));
-        if v.f.kind[j] != Kind::Wall || v.f.no_slip {
+        if v.f.kind[j] != Kind::Wall || v.f.wall_ghosts {
             let vij = vi - v.f.visc_vel[j];
             let pi = monaghan_pi(
                 s.alpha,
@@ -96,7 +98,7 @@ pub fn soil_continuity(f: &Fields, cells: &CellList, i: usize) -> (Real, Mat3) {
         let grad = f.kernel.grad(&xij, r);
         drho += f.mass[j] * (vi - f.vel[j]).dot(&grad);
         let vj = match f.kind[j] {
-            Kind::Wall if !f.no_slip => return,
+            Kind::Wall if !f.wall_ghosts => return,
             Kind::Wall => f.visc_vel[j],
             _ => f.vel[j],
         };
