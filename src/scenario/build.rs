@@ -65,10 +65,9 @@ pub struct Scene {
     pub slip: Slip,
     /// Friction coefficient `tan δ` of Coulomb walls (`slip = "coulomb"`).
     pub wall_friction: Option<Real>,
-    /// Face normal (unit, into the tank) of each wall particle by particle id, for soil's
-    /// Coulomb and free-slip walls; empty otherwise. A particle outside the inner box along two or three axes (an edge
-    /// or a corner of the tank) takes the normalised sum of its faces' normals.
-    pub wall_normal: Vec<Vec3>,
+    /// Face of each wall particle by particle id (`WallFace`, one byte), for soil's Coulomb
+    /// and free-slip walls; empty otherwise.
+    pub wall_face: Vec<WallFace>,
     /// Material names by index; walls are the last entry, "wall".
     pub material_names: Vec<String>,
     pub blocks: Vec<BlockInfo>,
@@ -245,11 +244,11 @@ impl Scene {
             .unwrap_or(1000.0);
         // Face normals for soil's Coulomb and free-slip walls only (24 bytes a particle).
         let normals_needed = soil.is_some() && s.walls.iter().any(|t| t.slip != Slip::NoSlip);
-        let mut wall_normal = Vec::new();
+        let mut wall_face = Vec::new();
         for t in &s.walls {
             let normals = normals_needed.then(|| {
-                wall_normal.resize(p.len(), Vec3::zeros());
-                &mut wall_normal
+                wall_face.resize(p.len(), WallFace::NONE);
+                &mut wall_face
             });
             add_tank(&mut p, normals, t, &domain, dx, wall_material, wall_rho);
         }
@@ -328,7 +327,7 @@ impl Scene {
             soil,
             slip,
             wall_friction,
-            wall_normal,
+            wall_face,
             material_names,
             blocks,
             bodies,
@@ -341,11 +340,49 @@ impl Scene {
     }
 }
 
+/// Which side of its tank's inner box a wall particle lies on: -1, 0 or +1 per axis, in one
+/// byte (`(s_x + 1) + 3 (s_y + 1) + 9 (s_z + 1)`), instead of a 24-byte normal per particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WallFace(u8);
+
+impl WallFace {
+    /// Not a wall particle (or inside the box).
+    pub const NONE: WallFace = WallFace(13);
+
+    /// The face of a wall particle at `x` outside the box `lo..hi`.
+    fn outside(x: &Vec3, lo: &Vec3, hi: &Vec3) -> WallFace {
+        let side = |a: usize| {
+            if x[a] < lo[a] {
+                2
+            } else if x[a] > hi[a] {
+                0
+            } else {
+                1
+            }
+        };
+        WallFace((side(0) + 3 * side(1) + 9 * side(2)) as u8)
+    }
+
+    /// Unit normal into the tank: a face's normal, or for a particle outside the box along two
+    /// or three axes (an edge or a corner of the tank) the normalised sum of its faces' normals.
+    #[inline]
+    pub fn normal(self) -> Vec3 {
+        let c = self.0 as i32;
+        let s = |k: i32| ((c / k) % 3 - 1) as Real;
+        let n = Vec3::new(s(1), s(3), s(9));
+        if n == Vec3::zeros() {
+            n
+        } else {
+            n.normalize()
+        }
+    }
+}
+
 /// Wall particles on the lattice continued outside the tank's inner box, `layers` deep on each
 /// closed face (corners included); periodic axes span the domain and carry no wall.
 fn add_tank(
     p: &mut Particles,
-    mut normals: Option<&mut Vec<Vec3>>,
+    mut faces: Option<&mut Vec<WallFace>>,
     t: &schema::Tank,
     domain: &Domain,
     dx: Real,
@@ -380,16 +417,8 @@ fn add_tank(
                 let x = lo + Vec3::new(i as Real + 0.5, j as Real + 0.5, k as Real + 0.5) * dx;
                 let inside = (0..3).all(|a| x[a] > inner_lo[a] && x[a] < inner_hi[a]);
                 if !inside {
-                    if let Some(normals) = normals.as_deref_mut() {
-                        let mut n = Vec3::zeros();
-                        for a in 0..3 {
-                            if x[a] < inner_lo[a] {
-                                n[a] = 1.0;
-                            } else if x[a] > inner_hi[a] {
-                                n[a] = -1.0;
-                            }
-                        }
-                        normals.push(n.normalize());
+                    if let Some(faces) = faces.as_deref_mut() {
+                        faces.push(WallFace::outside(&x, &inner_lo, &inner_hi));
                     }
                     p.push(
                         Kind::Wall,

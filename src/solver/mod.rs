@@ -340,7 +340,7 @@ impl Solver {
             stress: &p.stress,
             art: &self.art,
             wall_friction: self.scene.wall_friction.map(|mu| (mu, dt)),
-            wall_normal: &self.scene.wall_normal,
+            wall_face: &self.scene.wall_face,
             id: &p.id,
         }
     }
@@ -357,9 +357,9 @@ impl Solver {
         let (kind, pos, vel, rho, pr, stress) =
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
         let slots = &self.wall_slots;
-        let (free_slip, wall_normal, id) = (
+        let (free_slip, wall_face, id) = (
             self.scene.slip == Slip::FreeSlip,
-            &self.scene.wall_normal,
+            &self.scene.wall_face,
             &p.id,
         );
         let medium = self.medium;
@@ -391,7 +391,7 @@ impl Solver {
                 }
                 Medium::Soil(_) => {
                     let (visc_vel, stress) = if free_slip {
-                        s.mirrored(&gravity, &wall_normal[id[i] as usize])
+                        s.mirrored(&gravity, &wall_face[id[i] as usize].normal())
                     } else {
                         (s.no_slip_velocity(), s.stress(&gravity))
                     };

@@ -17,7 +17,7 @@ use crate::particles::Kind;
 use crate::physics::soil::wall_friction_coulomb::CoulombWall;
 use crate::physics::viscosity::monaghan_pi;
 use crate::physics::Fields;
-use crate::scenario::build::SoilModel;
+use crate::scenario::build::{SoilModel, WallFace};
 
 /// Read-only view of the particle fields a soil pass reads.
 pub struct SoilView<'a> {
@@ -30,8 +30,8 @@ pub struct SoilView<'a> {
     pub art: &'a [Mat3],
     /// Friction coefficient of Coulomb walls, and the step (s) their friction may stop a slip in.
     pub wall_friction: Option<(Real, Real)>,
-    /// Face normal of each wall particle by particle id (Coulomb walls only, else empty).
-    pub wall_normal: &'a [Vec3],
+    /// Face of each wall particle by particle id (Coulomb and free-slip walls, else empty).
+    pub wall_face: &'a [WallFace],
     pub id: &'a [u32],
 }
 
@@ -76,7 +76,10 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
         }
         let grad = v.f.kernel.grad(&xij, r);
         if coulomb && v.f.kind[j] == Kind::Wall {
-            walls.add(&(t * grad * v.f.mass[j]), &v.wall_normal[v.id[j] as usize]);
+            walls.add(
+                &(t * grad * v.f.mass[j]),
+                &v.wall_face[v.id[j] as usize].normal(),
+            );
         } else {
             acc += t * grad * v.f.mass[j];
         }
