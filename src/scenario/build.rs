@@ -11,6 +11,7 @@ use crate::particles::{Kind, Particles};
 use crate::physics::eos::Tait;
 use crate::physics::soil::drucker_prager_bui2008::DruckerPrager;
 use crate::rigid::{Bodies, RigidBody, Variant};
+use std::sync::LazyLock;
 
 /// Water as the solver needs it.
 #[derive(Clone, Copy, Debug)]
@@ -242,7 +243,7 @@ impl Scene {
             .map(|w| w.eos.rho0)
             .or(soil.map(|s| s.rho0))
             .unwrap_or(1000.0);
-        // Face normals for soil's Coulomb and free-slip walls only (24 bytes a particle).
+        // Wall faces for soil's Coulomb and free-slip walls only (the others never read them).
         let normals_needed = soil.is_some() && s.walls.iter().any(|t| t.slip != Slip::NoSlip);
         let mut wall_face = Vec::new();
         for t in &s.walls {
@@ -365,16 +366,21 @@ impl WallFace {
 
     /// Unit normal into the tank: a face's normal, or for a particle outside the box along two
     /// or three axes (an edge or a corner of the tank) the normalised sum of its faces' normals.
+    /// From a table of the 27 codes, normalised once (it is read per wall pair).
     #[inline]
     pub fn normal(self) -> Vec3 {
-        let c = self.0 as i32;
-        let s = |k: i32| ((c / k) % 3 - 1) as Real;
-        let n = Vec3::new(s(1), s(3), s(9));
-        if n == Vec3::zeros() {
-            n
-        } else {
-            n.normalize()
-        }
+        static NORMALS: LazyLock<[Vec3; 27]> = LazyLock::new(|| {
+            std::array::from_fn(|c| {
+                let s = |k: usize| ((c / k) % 3) as Real - 1.0;
+                let n = Vec3::new(s(1), s(3), s(9));
+                if n == Vec3::zeros() {
+                    n
+                } else {
+                    n.normalize()
+                }
+            })
+        });
+        NORMALS[self.0 as usize]
     }
 }
 

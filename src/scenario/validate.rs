@@ -272,16 +272,16 @@ impl Scenario {
             }
             estimate += (0..3).map(|a| (b.max[a] - b.min[a]) / dx).product::<f64>();
         }
+        let soil = self
+            .materials
+            .iter()
+            .any(|m| matches!(m, Material::Soil(_)));
         for (k, t) in self.walls.iter().enumerate() {
             let key = format!("walls[{k}]");
             ordered_box(&key, &t.min, &t.max)?;
             if t.layers == 0 {
                 return Err(format!("key `{key}.layers` = 0: must be at least 1"));
             }
-            let soil = self
-                .materials
-                .iter()
-                .any(|m| matches!(m, Material::Soil(_)));
             match (t.slip, t.friction_angle) {
                 (Slip::Coulomb, None) => {
                     return Err(format!(
