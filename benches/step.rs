@@ -1,10 +1,30 @@
 //! Criterion benches (`cargo bench --bench step`): the neighbour build (counting sort + reorder),
-//! each pass of the step (walls, force, continuity) and one whole step, for the `bench`
+//! each pass of the step (walls, force, continuity), the neighbour scan of a pass without its
+//! pair physics, and one whole step, for the `bench`
 //! command's water dam break and soil block (src/bench.rs) at about 20k, 200k and 1M particles.
 //! `SPHPMS_BENCH_SIZES=20000,200000` limits the sizes (the 1M scenes take a few minutes).
 use criterion::{criterion_group, criterion_main, Criterion};
 use sphpms::bench::{build, SceneType};
-use sphpms::solver::Stage;
+use sphpms::particles::Kind;
+use sphpms::solver::{Solver, Stage};
+
+/// The in-support neighbours of every medium and body particle, found by the cell list's scan
+/// with no pair physics: what a pass costs before its physics.
+fn scan_only(solver: &Solver) -> u64 {
+    use rayon::prelude::*;
+    let p = &solver.scene.particles;
+    (0..p.len())
+        .into_par_iter()
+        .filter(|&i| p.kind[i] != Kind::Wall)
+        .map(|i| {
+            let mut pairs = 0u64;
+            solver
+                .cells()
+                .for_each_neighbor(i, &p.pos, |_, _, _| pairs += 1);
+            pairs
+        })
+        .sum()
+}
 
 fn sizes() -> Vec<usize> {
     std::env::var("SPHPMS_BENCH_SIZES")
@@ -32,6 +52,9 @@ fn benches(c: &mut Criterion) {
             ] {
                 group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
             }
+            group.bench_function("neighbour scan alone (no pair physics)", |b| {
+                b.iter(|| std::hint::black_box(scan_only(&solver)))
+            });
             group.bench_function("full step", |b| {
                 b.iter(|| solver.step(1.0).expect("stable"))
             });
