@@ -8,20 +8,21 @@ use sphpms::bench::{build, SceneType};
 use sphpms::particles::Kind;
 use sphpms::solver::{Solver, Stage};
 
-/// The in-support neighbours of every medium and body particle, found by the cell list's scan
-/// with no pair physics: what a pass costs before its physics.
-fn scan_only(solver: &Solver) -> u64 {
+/// The cell list's scan for every medium and body particle with no pair physics: what a pass
+/// costs before its physics (the sum of the distances `r` it hands to the pair closure, so
+/// that the in-support branch and the square root stay as in a pass).
+fn scan_only(solver: &Solver) -> f64 {
     use rayon::prelude::*;
     let p = &solver.scene.particles;
     (0..p.len())
         .into_par_iter()
         .filter(|&i| p.kind[i] != Kind::Wall)
         .map(|i| {
-            let mut pairs = 0u64;
+            let mut sum = 0.0;
             solver
                 .cells()
-                .for_each_neighbor(i, &p.pos, |_, _, _| pairs += 1);
-            pairs
+                .for_each_neighbor(i, &p.pos, |_, _, r| sum += r);
+            sum
         })
         .sum()
 }
