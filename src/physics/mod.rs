@@ -7,13 +7,13 @@ pub mod soil;
 pub mod viscosity;
 pub mod walls_adami2012;
 
-use crate::kernels::CubicSpline;
+use crate::kernels::Kernel;
 use crate::math::{Real, Vec3};
 use crate::particles::Kind;
 
 /// The particle fields every medium pass reads (water and soil alike).
 pub struct Fields<'a> {
-    pub kernel: CubicSpline,
+    pub kernel: Kernel,
     pub gravity: Vec3,
     /// Walls enter the viscosity (and the soil's velocity gradient) with their ghost velocity
     /// `visc_vel`: no-slip and Coulomb walls, and soil's free-slip walls (whose ghost mirrors

@@ -3,7 +3,7 @@
 //! same number density, tanks of wall particles outside their inner box.
 
 use super::schema::{self, Scenario, Slip};
-use crate::kernels::CubicSpline;
+use crate::kernels::Kernel;
 use crate::math::Mat3;
 use crate::math::{Real, Vec3};
 use crate::neighbors::Domain;
@@ -59,7 +59,7 @@ pub struct Scene {
     pub domain: Domain,
     /// Initial particle spacing Δd (m).
     pub dx: Real,
-    pub kernel: CubicSpline,
+    pub kernel: Kernel,
     pub gravity: Vec3,
     pub water: Option<WaterModel>,
     pub soil: Option<SoilModel>,
@@ -168,7 +168,7 @@ impl Scene {
             }),
             _ => None,
         });
-        let kernel = CubicSpline::new(h);
+        let kernel = Kernel::new(s.numerics.kernel, h);
         let soil = s.materials.iter().find_map(|m| match m {
             schema::Material::Soil(m) => {
                 let dp = DruckerPrager::new(

@@ -43,6 +43,9 @@ pub struct Numerics {
     /// Smoothing length over spacing, h/Δd (-); the seed uses 1.2.
     #[serde(default = "default_h_factor")]
     pub h_factor: f64,
+    /// Smoothing kernel: "cubic-spline" (the seed's, default) or "wendland-c2".
+    #[serde(default)]
+    pub kernel: crate::kernels::KernelKind,
     /// Courant number (-).
     #[serde(default = "default_cfl")]
     pub cfl: f64,

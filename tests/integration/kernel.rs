@@ -1,7 +1,7 @@
 //! Kernel properties: the lattice sums the design gives as exact targets, normalisation,
-//! gradient antisymmetry and consistency with the value's derivative.
+//! gradient antisymmetry and consistency with the value's derivative (for both kernels).
 use approx::assert_relative_eq;
-use sphpms::kernels::CubicSpline;
+use sphpms::kernels::{CubicSpline, Kernel, KernelKind};
 use sphpms::math::Vec3;
 
 #[test]
@@ -26,46 +26,70 @@ fn cubic_lattice_sum_matches_the_design_targets() {
     assert_relative_eq!(k.w(dx) / k.w(0.0), 0.39236, epsilon = 5e-6);
 }
 
+const KINDS: [KernelKind; 2] = [KernelKind::CubicSpline, KernelKind::WendlandC2];
+
 #[test]
 fn kernel_integrates_to_one() {
-    // Midpoint rule on a fine grid over the support.
-    let k = CubicSpline::new(0.5);
-    let n = 80;
-    let d = 2.0 * k.support() / n as f64;
-    let mut sum = 0.0;
-    for i in 0..n {
-        for j in 0..n {
-            for l in 0..n {
-                let x = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, l as f64 + 0.5) * d
-                    - Vec3::repeat(k.support());
-                sum += k.w(x.norm()) * d * d * d;
+    for kind in KINDS {
+        // Midpoint rule on a fine grid over the support.
+        let k = Kernel::new(kind, 0.5);
+        let n = 80;
+        let d = 2.0 * k.support() / n as f64;
+        let mut sum = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                for l in 0..n {
+                    let x = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, l as f64 + 0.5) * d
+                        - Vec3::repeat(k.support());
+                    sum += k.w(x.norm()) * d * d * d;
+                }
             }
         }
+        assert_relative_eq!(sum, 1.0, epsilon = 1e-4);
     }
-    assert_relative_eq!(sum, 1.0, epsilon = 1e-4);
+}
+
+#[test]
+fn wendland_c2_has_its_published_values() {
+    // Dehnen & Aly (2012), Table 1, in s = r/h with support 2h: W(0) = 21/(16 π h³),
+    // W(h) = α (1/2)⁴ 3, and zero from 2h on.
+    let h = 0.3;
+    let k = Kernel::new(KernelKind::WendlandC2, h);
+    let alpha = 21.0 / (16.0 * std::f64::consts::PI * h * h * h);
+    assert_relative_eq!(k.w(0.0), alpha, max_relative = 1e-15);
+    assert_relative_eq!(k.w(h), alpha * 3.0 / 16.0, max_relative = 1e-15);
+    assert_eq!(k.w(2.0 * h), 0.0);
+    // (dW/dr)/r at r → 0: -5 α / h².
+    assert_relative_eq!(
+        k.dw_dr_over_r(0.0),
+        -5.0 * alpha / (h * h),
+        max_relative = 1e-15
+    );
 }
 
 #[test]
 fn gradient_is_antisymmetric_and_the_derivative_of_w() {
-    let k = CubicSpline::new(0.3);
-    for &(x, y, z) in &[
-        (0.1, 0.05, -0.2),
-        (0.31, 0.0, 0.2),
-        (-0.05, 0.4, 0.1),
-        (0.0, 0.0, 0.59),
-    ] {
-        let xij = Vec3::new(x, y, z);
-        let r = xij.norm();
-        let g = k.grad(&xij, r);
-        let g_back = k.grad(&(-xij), r);
-        assert_relative_eq!(g, -g_back, epsilon = 1e-14);
-        // Central finite difference of W along x_ij.
-        let e = 1e-6;
-        let fd = (k.w(r + e) - k.w(r - e)) / (2.0 * e);
-        assert_relative_eq!(g.dot(&xij) / r, fd, max_relative = 1e-6);
+    for kind in KINDS {
+        let k = Kernel::new(kind, 0.3);
+        for &(x, y, z) in &[
+            (0.1, 0.05, -0.2),
+            (0.31, 0.0, 0.2),
+            (-0.05, 0.4, 0.1),
+            (0.0, 0.0, 0.59),
+        ] {
+            let xij = Vec3::new(x, y, z);
+            let r = xij.norm();
+            let g = k.grad(&xij, r);
+            let g_back = k.grad(&(-xij), r);
+            assert_relative_eq!(g, -g_back, epsilon = 1e-14);
+            // Central finite difference of W along x_ij.
+            let e = 1e-6;
+            let fd = (k.w(r + e) - k.w(r - e)) / (2.0 * e);
+            assert_relative_eq!(g.dot(&xij) / r, fd, max_relative = 1e-6);
+        }
+        assert_eq!(k.w(0.6), 0.0);
+        assert_eq!(k.grad(&Vec3::new(0.6, 0.0, 0.0), 0.6), Vec3::zeros());
     }
-    assert_eq!(k.w(0.6), 0.0);
-    assert_eq!(k.grad(&Vec3::new(0.6, 0.0, 0.0), 0.6), Vec3::zeros());
 }
 
 /// `Σ_j V (x_j - x_i)_y (∇_i W_ij)_y` over lattice `sites` around particle i at the origin:
