@@ -2,7 +2,7 @@
 //! which is the seed study's kernel: `s = r/h`, support `2h`, and in 3D `α = 1/(π h³)`:
 //! `W = α (1 - 1.5 s² + 0.75 s³)` for `0 ≤ s ≤ 1`, `W = α (2 - s)³ / 4` for `1 ≤ s ≤ 2`.
 
-use crate::math::{Real, Vec3};
+use crate::math::Real;
 
 /// The 3D cubic spline kernel for a fixed smoothing length `h`.
 #[derive(Clone, Copy, Debug)]
@@ -20,11 +20,6 @@ impl CubicSpline {
             inv_h: 1.0 / h,
             alpha: 1.0 / (std::f64::consts::PI * h * h * h),
         }
-    }
-
-    /// Support radius `2h` (m).
-    pub fn support(&self) -> Real {
-        2.0 * self.h
     }
 
     /// Kernel value `W(r)` (1/m³).
@@ -56,11 +51,5 @@ impl CubicSpline {
         } else {
             0.0
         }
-    }
-
-    /// Gradient `∇_i W_ij` for the separation `x_ij = x_i - x_j` of length `r`.
-    #[inline]
-    pub fn grad(&self, xij: &Vec3, r: Real) -> Vec3 {
-        xij * self.dw_dr_over_r(r)
     }
 }
