@@ -7,8 +7,6 @@ use crate::math::Real;
 /// The 3D cubic spline kernel for a fixed smoothing length `h`.
 #[derive(Clone, Copy, Debug)]
 pub struct CubicSpline {
-    /// Smoothing length h (m).
-    pub h: Real,
     inv_h: Real,
     alpha: Real,
 }
@@ -16,7 +14,6 @@ pub struct CubicSpline {
 impl CubicSpline {
     pub fn new(h: Real) -> Self {
         Self {
-            h,
             inv_h: 1.0 / h,
             alpha: 1.0 / (std::f64::consts::PI * h * h * h),
         }

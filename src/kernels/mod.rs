@@ -17,7 +17,8 @@ pub enum KernelKind {
     WendlandC2,
 }
 
-/// The kernel of a scene: one of the shapes for a fixed smoothing length `h`.
+/// The kernel of a scene: one of the shapes for a fixed smoothing length `h` (the shapes keep
+/// only the constants they evaluate with; `h` is read from here).
 #[derive(Clone, Copy, Debug)]
 pub struct Kernel {
     /// Smoothing length h (m).

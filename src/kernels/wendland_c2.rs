@@ -9,8 +9,6 @@ use crate::math::Real;
 /// The 3D Wendland C2 kernel for a fixed smoothing length `h`.
 #[derive(Clone, Copy, Debug)]
 pub struct WendlandC2 {
-    /// Smoothing length h (m).
-    pub h: Real,
     inv_h: Real,
     alpha: Real,
 }
@@ -18,7 +16,6 @@ pub struct WendlandC2 {
 impl WendlandC2 {
     pub fn new(h: Real) -> Self {
         Self {
-            h,
             inv_h: 1.0 / h,
             alpha: 21.0 / (16.0 * std::f64::consts::PI * h * h * h),
         }
