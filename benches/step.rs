@@ -1,6 +1,6 @@
-//! Criterion benches (`cargo bench --bench step`): the neighbour build (counting sort + reorder),
-//! each pass of the step (walls, force, continuity), the neighbour scan of a pass without its
-//! pair physics, and one whole step, for the `bench`
+//! Criterion benches (`cargo bench --bench step`): the neighbour build (counting sort, reorder
+//! and, for water, the Verlet lists), each pass of the step (walls, force, continuity), the
+//! neighbour search of a pass without its pair physics, and one whole step, for the `bench`
 //! command's water dam break and soil block (src/bench.rs) at about 20k, 200k and 1M particles.
 //! `SPHPMS_BENCH_SIZES=20000,200000` limits the sizes (the 1M scenes take a few minutes).
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -8,9 +8,10 @@ use sphpms::bench::{build, SceneType};
 use sphpms::particles::Kind;
 use sphpms::solver::{Solver, Stage};
 
-/// The cell list's scan for every medium and body particle with no pair physics: what a pass
-/// costs before its physics (the sum of the distances `r` it hands to the pair closure, so
-/// that the in-support branch and the square root stay as in a pass).
+/// The neighbour search of a pass (water: the Verlet lists; soil: the cell scan) for every
+/// medium and body particle with no pair physics: what a pass costs before its physics (the
+/// sum of the distances `r` it hands to the pair closure, so that the in-support branch and the
+/// square root stay as in a pass).
 fn scan_only(solver: &Solver) -> f64 {
     use rayon::prelude::*;
     let p = &solver.scene.particles;
@@ -19,9 +20,7 @@ fn scan_only(solver: &Solver) -> f64 {
         .filter(|&i| p.kind[i] != Kind::Wall)
         .map(|i| {
             let mut sum = 0.0;
-            solver
-                .cells()
-                .for_each_neighbor(i, &p.pos, |_, _, r| sum += r);
+            solver.for_each_neighbor(i, |_, _, r| sum += r);
             sum
         })
         .sum()
@@ -46,14 +45,14 @@ fn benches(c: &mut Criterion) {
             let mut group = c.benchmark_group(format!("{}, {n} particles", kind.name()));
             group.sample_size(10);
             for (name, stage) in [
-                ("neighbour build (sort + reorder)", Stage::Sort),
+                ("neighbour build (sort, reorder, lists)", Stage::Sort),
                 ("wall pass", Stage::Walls),
                 ("force pass", Stage::Force),
                 ("continuity pass", Stage::Continuity),
             ] {
                 group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
             }
-            group.bench_function("neighbour scan alone (no pair physics)", |b| {
+            group.bench_function("neighbour search alone (no pair physics)", |b| {
                 b.iter(|| std::hint::black_box(scan_only(&solver)))
             });
             group.bench_function("full step", |b| {

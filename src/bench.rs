@@ -103,14 +103,41 @@ fn water_box_text(spacing: f64) -> String {
     )
 }
 
-/// Builds the scene of `kind` with about `target` particles.
+/// Speed (m/s) given to the water of the water scenes at the start: the front speed
+/// `2 sqrt(g H)` of Ritter's dam-break solution for the 0.6 m column, which a dam break's
+/// fastest particles approach but hardly pass. Water at rest would keep its Verlet lists for
+/// ever and time a step without their rebuilds; moving at this speed past the fixed walls
+/// (the dam break), or in a shear flow of this amplitude (the periodic box, which has no walls
+/// and whose lists a common motion would not age), the lists are rebuilt at least as often as
+/// in the fastest part of a dam break, whatever the size.
+pub fn flow_speed() -> f64 {
+    2.0 * (9.81_f64 * 0.6).sqrt()
+}
+
+/// Sets the water of a water scene in motion (see [`flow_speed`]): along x at the flow speed
+/// in the tank, `u_x = U sin(2 pi y / L)` in the periodic box.
+fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
+    let u = flow_speed();
+    let p = &mut s.scene.particles;
+    for ((v, x), k) in p.vel.iter_mut().zip(&p.pos).zip(&p.kind) {
+        match (kind, *k) {
+            (_, Kind::Wall) | (SceneType::Soil | SceneType::SoilWithBody, _) => {}
+            (SceneType::Water, _) => v.x += u,
+            (SceneType::WaterBox, _) => v.x += u * (2.0 * std::f64::consts::PI * x.y / BOX).sin(),
+        }
+    }
+    s
+}
+
+/// Builds the scene of `kind` with about `target` particles (its water in motion, see
+/// [`flow_speed`]).
 pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
     if kind == SceneType::WaterBox {
         let n = (target as f64).cbrt().round().max(6.0);
         let (sc, _) = scenario::load_str(&water_box_text(BOX / n), "bench", &[])
             .map_err(|e| e.to_string())?;
         let cfl = sc.numerics.cfl;
-        return Solver::new(Scene::build(&sc)?, cfl, None);
+        return Solver::new(Scene::build(&sc)?, cfl, None).map(|s| set_in_motion(kind, s));
     }
     let mut spacing = 0.02;
     let mut scene = None;
@@ -126,7 +153,7 @@ pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
         spacing *= (n as f64 / target as f64).cbrt();
     }
     let (scene, cfl) = scene.ok_or("no scene")?;
-    Solver::new(scene, cfl, None)
+    Solver::new(scene, cfl, None).map(|s| set_in_motion(kind, s))
 }
 
 /// One measured line of the table.
@@ -142,6 +169,8 @@ pub struct Row {
     pub particle_steps_per_s: f64,
     pub interactions_per_s: f64,
     pub bytes_per_particle: f64,
+    /// Sorts (and Verlet-list builds) per measured step.
+    pub builds_per_step: f64,
 }
 
 /// Peak resident set of this process (bytes), from /proc (Linux; NaN elsewhere).
@@ -175,7 +204,7 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
         for _ in 0..2 {
             s.step(1.0).map_err(|e| e.to_string())?;
         }
-        let pairs0 = s.interactions;
+        let (pairs0, builds0) = (s.interactions, s.rebuilds);
         let t0 = Instant::now();
         for _ in 0..steps {
             s.step(1.0).map_err(|e| e.to_string())?;
@@ -192,6 +221,7 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             interactions_per_s: pairs / wall,
             bytes_per_particle: peak_rss() / n as f64,
+            builds_per_step: (s.rebuilds - builds0) as f64 / steps as f64,
         })
     })
 }
@@ -199,11 +229,11 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
 /// The table as Markdown.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle | builds/step |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} | {:.1} | {:.0} |\n",
+            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} | {:.1} | {:.0} | {:.2} |\n",
             r.scene,
             r.threads,
             r.particles,
@@ -212,18 +242,19 @@ pub fn table(rows: &[Row]) -> String {
             r.steps,
             r.particle_steps_per_s / 1e6,
             r.interactions_per_s / 1e6,
-            r.bytes_per_particle
+            r.bytes_per_particle,
+            r.builds_per_step
         );
     }
     s
 }
 
 /// The CSV header and one row.
-pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle";
+pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step";
 
 pub fn csv_row(r: &Row) -> String {
     format!(
-        "{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{}",
         r.scene,
         r.threads,
         r.particles,
@@ -232,14 +263,15 @@ pub fn csv_row(r: &Row) -> String {
         r.steps,
         r.particle_steps_per_s,
         r.interactions_per_s,
-        r.bytes_per_particle
+        r.bytes_per_particle,
+        r.builds_per_step
     )
 }
 
 /// Reads back a row written by [`csv_row`].
 pub fn parse_row(line: &str) -> Option<Row> {
     let c: Vec<&str> = line.trim().split(',').collect();
-    if c.len() != 9 {
+    if c.len() != 10 {
         return None;
     }
     let scene = SceneType::ALL
@@ -256,5 +288,6 @@ pub fn parse_row(line: &str) -> Option<Row> {
         particle_steps_per_s: c[6].parse().ok()?,
         interactions_per_s: c[7].parse().ok()?,
         bytes_per_particle: c[8].parse().ok()?,
+        builds_per_step: c[9].parse().ok()?,
     })
 }

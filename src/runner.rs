@@ -389,6 +389,7 @@ fn summarize(
         timing: Timing {
             wall_s: wall,
             steps: s.steps,
+            neighbour_builds: s.rebuilds,
             particles,
             particle_steps_per_s: per_s(particles as f64 * s.steps as f64),
             interactions_per_s: per_s(s.interactions as f64),

@@ -26,6 +26,8 @@ impl Metric {
 pub struct Timing {
     pub wall_s: f64,
     pub steps: u64,
+    /// Sorts by cell (each with a build of the water's Verlet lists), the first included.
+    pub neighbour_builds: u64,
     pub particles: usize,
     pub particle_steps_per_s: f64,
     pub interactions_per_s: f64,

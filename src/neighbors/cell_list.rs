@@ -50,7 +50,12 @@ impl Domain {
     /// Minimum-image separation along the periodic axes.
     #[inline]
     pub fn separation(&self, a: &Vec3, b: &Vec3) -> Vec3 {
-        let mut d = a - b;
+        self.nearest_image(a - b)
+    }
+
+    /// The image of a separation `d` nearest to zero along the periodic axes.
+    #[inline]
+    pub fn nearest_image(&self, mut d: Vec3) -> Vec3 {
         for k in 0..3 {
             if self.periodic[k] {
                 let l = self.max[k] - self.min[k];
@@ -70,6 +75,9 @@ impl Domain {
 pub struct CellList {
     pub domain: Domain,
     radius: Real,
+    /// Distance a particle may move after a sort while the cells still find all its
+    /// neighbours closer than `radius` (m); the cells are `(radius + skin) / 2` wide.
+    skin: Real,
     dims: [usize; 3],
     inv_cell: Vec3,
     /// `cell_start[c]..cell_start[c+1]` are the (sorted) particles of cell `c`.
@@ -85,7 +93,15 @@ impl CellList {
     /// A grid for neighbours closer than `radius`, with cells of edge at least `radius / 2`.
     /// Periodic axes need at least 5 cells (2.5 radii), so that no cell is visited twice.
     pub fn new(domain: Domain, radius: Real) -> Result<Self, String> {
+        Self::with_skin(domain, radius, 0.0)
+    }
+
+    /// A grid whose cells are `(radius + skin) / 2` wide: after a sort, the scans find every
+    /// neighbour closer than `radius` as long as no particle has moved more than `skin / 2`
+    /// (two particles then were closer than `radius + skin` at the sort).
+    pub fn with_skin(domain: Domain, radius: Real, skin: Real) -> Result<Self, String> {
         let len = domain.length();
+        let reach = radius + skin;
         let mut dims = [1usize; 3];
         let mut inv_cell = Vec3::zeros();
         for a in 0..3 {
@@ -95,12 +111,12 @@ impl CellList {
                     len[a]
                 ));
             }
-            let n = ((len[a] / (0.5 * radius)).floor() as usize).max(1);
+            let n = ((len[a] / (0.5 * reach)).floor() as usize).max(1);
             if domain.periodic[a] && n < 2 * REACH + 1 {
                 return Err(format!(
-                    "periodic axis {a} is {} m long, must be at least 2.5 kernel supports ({} m)",
+                    "periodic axis {a} is {} m long, must be at least 2.5 kernel supports and skins ({} m)",
                     len[a],
-                    2.5 * radius
+                    2.5 * reach
                 ));
             }
             if n > 1 << 20 {
@@ -117,6 +133,7 @@ impl CellList {
         Ok(Self {
             domain,
             radius,
+            skin,
             dims,
             inv_cell,
             cell_start: vec![0; ncell + 1],
@@ -191,7 +208,21 @@ impl CellList {
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
-        self.scan(i, pos, stencil.as_slice(), &mut f);
+        self.scan(i, pos, self.radius, stencil.as_slice(), &mut f);
+    }
+
+    /// As [`CellList::for_each_neighbor`], but for every particle closer than `radius + skin`
+    /// (the candidates of a Verlet list), called with its index alone.
+    pub fn for_each_candidate(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize)) {
+        let mut stencil = Stencil::new();
+        self.ranges(i, &mut stencil);
+        self.scan(
+            i,
+            pos,
+            self.radius + self.skin,
+            stencil.as_slice(),
+            &mut |j, _, _| f(j),
+        );
     }
 
     /// Whether any particle counted by `prefix` lies in the cells around particle `i`'s:
@@ -268,10 +299,11 @@ impl CellList {
         &self,
         i: usize,
         pos: &[Vec3],
+        radius: Real,
         ranges: &[Range],
         f: &mut impl FnMut(usize, Vec3, Real),
     ) {
-        let r2max = self.radius * self.radius;
+        let r2max = radius * radius;
         let xi = pos[i];
         for r in ranges {
             let (s, e) = (r.start as usize, r.end as usize);

@@ -106,10 +106,7 @@ impl Observer for BodyObserver {
         let kind = &p.kind;
         let touching = b.ids.iter().any(|&id| {
             let mut hit = false;
-            s.cells()
-                .for_each_neighbor(slot[id as usize], &p.pos, |j, _, _| {
-                    hit |= kind[j] == Kind::Medium
-                });
+            s.for_each_neighbor(slot[id as usize], |j, _, _| hit |= kind[j] == Kind::Medium);
             hit
         });
         vec![

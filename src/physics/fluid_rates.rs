@@ -12,7 +12,7 @@
 
 use super::viscosity::monaghan_pi;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::CellList;
+use crate::neighbors::Neighbors;
 use crate::particles::Kind;
 use crate::physics::Fields;
 use crate::scenario::build::WaterModel;
@@ -34,7 +34,7 @@ pub struct WaterView<'a> {
 /// Momentum (pressure and viscosity) and gravity for medium particle `i`; also returns the
 /// number of neighbours inside the support (for the interaction count).
 #[inline]
-pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u32) {
+pub fn water_acceleration(v: &WaterView, cells: &impl Neighbors, i: usize) -> (Vec3, u32) {
     let w = &v.water;
     let h = v.f.kernel.h;
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
@@ -84,7 +84,7 @@ pub fn water_acceleration(v: &WaterView, cells: &CellList, i: usize) -> (Vec3, u
 
 /// Continuity and density diffusion for medium particle `i`.
 #[inline]
-pub fn water_continuity(v: &WaterView, cells: &CellList, i: usize) -> Real {
+pub fn water_continuity(v: &WaterView, cells: &impl Neighbors, i: usize) -> Real {
     let w = &v.water;
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
     let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && v.f.kind[i] == Kind::Medium;

@@ -11,7 +11,7 @@
 
 use super::Fields;
 use crate::math::{Mat3, Real};
-use crate::neighbors::CellList;
+use crate::neighbors::Neighbors;
 
 /// `det M` below which the correction is off, and above which it is whole.
 const DET_OFF: Real = 0.4;
@@ -19,7 +19,7 @@ const DET_FULL: Real = 0.8;
 
 /// The correction matrix `L_i` of particle `i` (walls and bodies included as neighbours).
 #[inline]
-pub fn correction_matrix(f: &Fields, cells: &CellList, i: usize) -> Mat3 {
+pub fn correction_matrix(f: &Fields, cells: &impl Neighbors, i: usize) -> Mat3 {
     let mut m = Mat3::zeros();
     cells.for_each_neighbor(i, f.pos, |j, xij, r| {
         // (x_j - x_i) ⊗ ∇_i W_ij = -x_ij ⊗ x_ij F(r).

@@ -3,12 +3,16 @@
 //! old velocity, which integrates the density-velocity acoustic oscillation by forward Euler
 //! and made a hydrostatic column blow up):
 //! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
-//! 2. sort particles by cell (counting sort) and rebuild the cell list;
+//! 2. sort particles by cell (counting sort) and rebuild the cell list: soil scenes every step,
+//!    water scenes only when their Verlet lists no longer hold (`neighbors::verlet_list`), and
+//!    then with the lists;
 //! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
 //!    (soil) and ghost velocity of every wall particle, gathered from the medium;
 //! 4. force pass: momentum of every medium and body particle; kick `v += a dt`, drift `x += v dt`
 //!    (the body particles' `x̂, v̂` of the seed's PMS);
 //! 5. rigid bodies whose variant corrects before the continuity pass (`rigid-continuity`);
+//!    then water scenes check their lists again for the moved positions, and sort and rebuild
+//!    them if needed (the accelerations are reordered with the particles for stage 7);
 //! 6. continuity pass with the new velocities: `Dρ/Dt` (and for soil the velocity gradient and
 //!    the Drucker-Prager stress rate); `ρ += Dρ/Dt dt`, `σ += dσ/dt dt` returned to the yield
 //!    surface; pressure;
@@ -18,13 +22,13 @@
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
 //! from neighbours and write only their own particle, so the result is bit-for-bit the same on
 //! any number of threads. Only this module and `parallel` use threads (the cell list's sort
-//! maps cells through `parallel`).
+//! and the Verlet lists' build and check go through `parallel`).
 
 pub mod parallel;
 pub mod timestep;
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::CellList;
+use crate::neighbors::{CellList, Neighbors, VerletLists};
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterView};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
@@ -38,10 +42,14 @@ use crate::scenario::Scene;
 use parallel::{par_for, par_map, par_max, par_zip2, par_zip3};
 pub use timestep::BlowUp;
 
+/// Skin of the water's Verlet lists, as a fraction of the kernel support: the lists are rebuilt
+/// once a particle has moved half of it.
+const SKIN: Real = 0.1;
+
 /// A stage of the step that the benchmarks time on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
-    /// Stage 2: counting sort and cell list.
+    /// Stage 2: counting sort and cell list (and a water scene's Verlet lists).
     Sort,
     /// Stage 3: wall pressure (or stress) from the medium.
     Walls,
@@ -78,6 +86,11 @@ pub struct SolverState {
     pub interactions: u64,
     pub last_dt: Real,
     pub amax: Real,
+    /// Builds of the neighbour lists so far.
+    pub rebuilds: u64,
+    /// Positions the water's Verlet lists were last built from, in the particles' order
+    /// (empty for soil): a resumed run rebuilds the same lists from them.
+    pub list_origin: Vec<Vec3>,
 }
 
 /// A scene in motion.
@@ -85,6 +98,11 @@ pub struct Solver {
     pub scene: Scene,
     pub medium: Medium,
     cells: CellList,
+    /// Verlet lists of water scenes (soil scenes scan the cells each pass: their memory budget,
+    /// 400 B per particle with a body, has no room for lists).
+    lists: Option<VerletLists>,
+    /// Builds of the neighbour lists (sorts) so far.
+    pub rebuilds: u64,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -117,8 +135,9 @@ pub struct Solver {
     correction: Vec<Mat3>,
     /// Rate of density change Dρ/Dt of each particle in this step (kg/m³/s).
     drho: Vec<Real>,
-    /// Scratch of the in-place reorder.
+    /// Scratch of the in-place reorder, and of the accelerations reordered by a sort mid-step.
     sort_done: Vec<bool>,
+    acc_sorted: Vec<Vec3>,
     /// Slots of the wall particles after the last sort, and what the wall stage gives them.
     wall_slots: Vec<u32>,
     wall_state: Vec<WallState>,
@@ -133,11 +152,22 @@ pub struct Solver {
 
 impl Solver {
     pub fn new(scene: Scene, cfl: Real, max_speed: Option<Real>) -> Result<Self, String> {
-        let cells = CellList::new(scene.domain.clone(), scene.kernel.support())?;
         let medium = match (scene.water, scene.soil) {
             (Some(w), None) => Medium::Water(w),
             (None, Some(s)) => Medium::Soil(s),
             _ => return Err("the scene needs exactly one medium material (water or soil)".into()),
+        };
+        let support = scene.kernel.support();
+        let (cells, lists) = match medium {
+            Medium::Water(_) => {
+                let skin = SKIN * support;
+                let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
+                (
+                    cells,
+                    Some(VerletLists::new(scene.domain.clone(), support, skin)),
+                )
+            }
+            Medium::Soil(_) => (CellList::new(scene.domain.clone(), support)?, None),
         };
         let n = scene.particles.len();
         let has_walls = scene.particles.kind.contains(&Kind::Wall);
@@ -154,6 +184,8 @@ impl Solver {
         };
         let mut s = Self {
             cells,
+            lists,
+            rebuilds: 0,
             medium,
             time: 0.0,
             steps: 0,
@@ -172,6 +204,7 @@ impl Solver {
             correction: Vec::new(),
             drho: vec![0.0; n],
             sort_done: Vec::new(),
+            acc_sorted: Vec::new(),
             wall_slots: Vec::new(),
             wall_state: Vec::new(),
             medium_before: Vec::new(),
@@ -209,6 +242,11 @@ impl Solver {
             interactions: self.interactions,
             last_dt: self.last_dt,
             amax: self.amax,
+            rebuilds: self.rebuilds,
+            list_origin: self
+                .lists
+                .as_ref()
+                .map_or_else(Vec::new, |l| l.origin().to_vec()),
         }
     }
 
@@ -245,25 +283,96 @@ impl Solver {
         self.interactions = state.interactions;
         self.last_dt = state.last_dt;
         self.amax = state.amax;
-        if !self.scene.bodies.is_empty() {
+        self.rebuilds = state.rebuilds;
+        if let Some(mut lists) = self.lists.take() {
+            // The particles were saved in the order of the sort that built the lists, by the
+            // cells of `list_origin`: sorting by those cells again moves none of them, and the
+            // lists built from them are the ones the interrupted run was using.
+            let origin = &state.list_origin;
+            if origin.len() != self.scene.particles.len() {
+                return Err(format!(
+                    "the checkpoint holds {} neighbour-list positions for {} particles",
+                    origin.len(),
+                    self.scene.particles.len()
+                ));
+            }
+            let order = self.cells.sort(origin);
+            if order.iter().enumerate().any(|(k, &o)| o as usize != k) {
+                return Err(
+                    "the checkpoint's particles are not in the order of its neighbour lists".into(),
+                );
+            }
+            self.index_sorted();
+            lists.build(
+                &self.cells,
+                origin,
+                &self.scene.particles.kind,
+                &self.medium_before,
+            );
+            self.lists = Some(lists);
+        } else if !self.scene.bodies.is_empty() {
             self.slot = self.scene.particles.slots_by_id();
         }
         Ok(())
     }
 
+    /// The cell list of the last sort. Its scans are exact for the positions of that sort;
+    /// for the current positions use [`Solver::for_each_neighbor`] (water scenes sort only when
+    /// their Verlet lists must be rebuilt).
     pub fn cells(&self) -> &CellList {
         &self.cells
     }
 
+    /// Calls `f(j, x_ij, r)` for every particle `j` closer than the kernel support to particle
+    /// `i` (a slot) at the current positions, as the passes see them.
+    pub fn for_each_neighbor(&self, i: usize, f: impl FnMut(usize, Vec3, Real)) {
+        let pos = &self.scene.particles.pos;
+        match &self.lists {
+            Some(lists) => lists.for_each_neighbor(i, pos, f),
+            None => self.cells.for_each_neighbor(i, pos, f),
+        }
+    }
+
     /// Wraps the particles into the domain along its periodic axes, sorts them by cell and
-    /// rebuilds the cell list.
+    /// rebuilds the cell list and the Verlet lists.
     pub fn sort(&mut self) {
+        self.resort(false);
+    }
+
+    /// [`Solver::sort`]; `carry_acc`: also reorder the force pass's accelerations (a sort in
+    /// the middle of a step, between the drift and the continuity).
+    fn resort(&mut self, carry_acc: bool) {
         let domain = &self.scene.domain;
         if domain.periodic.iter().any(|&p| p) {
             par_for(&mut self.scene.particles.pos, |_, x| domain.wrap(x));
         }
         let order = self.cells.sort(&self.scene.particles.pos);
         self.scene.particles.reorder(order, &mut self.sort_done);
+        if carry_acc {
+            self.acc_sorted.clear();
+            self.acc_sorted
+                .extend(order.iter().map(|&o| self.acc[o as usize]));
+            std::mem::swap(&mut self.acc, &mut self.acc_sorted);
+        }
+        self.index_sorted();
+        if let Some(lists) = &mut self.lists {
+            let p = &self.scene.particles;
+            lists.build(&self.cells, &p.pos, &p.kind, &self.medium_before);
+        }
+        self.rebuilds += 1;
+    }
+
+    /// Stage 2 (and, for Verlet lists, after the drift): sorts unless the lists still hold.
+    fn sort_if_stale(&mut self, carry_acc: bool) {
+        match &self.lists {
+            Some(lists) if !lists.stale(&self.scene.particles.pos) => {}
+            _ => self.resort(carry_acc),
+        }
+    }
+
+    /// The slots of the wall particles, the medium count before each slot, and the slot of each
+    /// body particle, for the order of the last sort.
+    fn index_sorted(&mut self) {
         if self.has_walls {
             let kind = &self.scene.particles.kind;
             self.wall_slots.clear();
@@ -319,6 +428,13 @@ impl Solver {
         }
     }
 
+    /// The Verlet lists, which every water scene keeps (`Solver::new`).
+    fn water_lists(&self) -> &VerletLists {
+        self.lists
+            .as_ref()
+            .expect("a water scene keeps Verlet lists")
+    }
+
     fn water_view(&self, w: WaterModel) -> WaterView<'_> {
         let p = &self.scene.particles;
         WaterView {
@@ -347,12 +463,33 @@ impl Solver {
 
     /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
     fn walls(&mut self) {
-        let p = &mut self.scene.particles;
-        par_map(&mut self.visc_vel, |i| p.vel[i]);
+        let vel = &self.scene.particles.vel;
+        par_map(&mut self.visc_vel, |i| vel[i]);
         if !self.has_walls {
             return;
         }
-        let (kernel, cells, gravity) = (self.scene.kernel, &self.cells, self.scene.gravity);
+        let mut state = std::mem::take(&mut self.wall_state);
+        match &self.lists {
+            Some(lists) => self.wall_states(lists, &mut state),
+            None => self.wall_states(&self.cells, &mut state),
+        }
+        self.wall_state = state;
+        let p = &mut self.scene.particles;
+        for (&i, w) in self.wall_slots.iter().zip(&self.wall_state) {
+            let i = i as usize;
+            self.visc_vel[i] = w.visc_vel;
+            p.pressure[i] = w.pressure;
+            match self.medium {
+                Medium::Water(_) => p.rho[i] = w.rho,
+                Medium::Soil(_) => p.stress[i] = w.stress,
+            }
+        }
+    }
+
+    /// What stage 3 gives each wall particle, gathered from its medium neighbours.
+    fn wall_states(&self, cells: &impl Neighbors, out: &mut [WallState]) {
+        let p = &self.scene.particles;
+        let (kernel, gravity) = (self.scene.kernel, self.scene.gravity);
         let soil = matches!(self.medium, Medium::Soil(_));
         let (kind, pos, vel, rho, pr, stress) =
             (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
@@ -364,11 +501,11 @@ impl Solver {
         );
         let medium = self.medium;
         let medium_before = &self.medium_before;
-        par_map(&mut self.wall_state, |k| {
+        par_map(out, |k| {
             let mut s = WallSums::default();
             let i = slots[k] as usize;
             // A dry wall's sums stay empty: skip the scan (same result, most of a tray's floor).
-            if cells.any_in_stencil(i, medium_before) {
+            if cells.any_medium_near(i, medium_before) {
                 cells.for_each_neighbor(i, pos, |j, xij, r| {
                     if kind[j] != Kind::Wall {
                         let w = kernel.w(r);
@@ -404,15 +541,6 @@ impl Solver {
                 }
             }
         });
-        for (&i, w) in self.wall_slots.iter().zip(&self.wall_state) {
-            let i = i as usize;
-            self.visc_vel[i] = w.visc_vel;
-            p.pressure[i] = w.pressure;
-            match self.medium {
-                Medium::Water(_) => p.rho[i] = w.rho,
-                Medium::Soil(_) => p.stress[i] = w.stress,
-            }
-        }
     }
 
     /// Stage 6's pass: `Dρ/Dt` of every medium and body particle; for soil also the stress,
@@ -422,7 +550,7 @@ impl Solver {
         let mut drho = std::mem::take(&mut self.drho);
         match self.medium {
             Medium::Water(w) => {
-                let (view, cells) = (self.water_view(w), &self.cells);
+                let (view, cells) = (self.water_view(w), self.water_lists());
                 par_map(&mut drho, |i| {
                     if view.f.kind[i] != Kind::Wall {
                         water_continuity(&view, cells, i)
@@ -526,7 +654,7 @@ impl Solver {
         self.last_dt = dt;
         let dt = dt.min(dt_max);
         // Stages 2 and 3.
-        self.sort();
+        self.sort_if_stale(false);
         self.walls();
         // Stage 4.
         self.force_pass(dt);
@@ -547,6 +675,10 @@ impl Solver {
         self.drift(dt);
         // Stages 5 to 7.
         self.correct_bodies(dt, true);
+        if self.lists.is_some() {
+            // The continuity pass reads the moved positions: the lists must hold for them.
+            self.sort_if_stale(true);
+        }
         self.continuity(dt);
         self.density_update(dt);
         self.correct_bodies(dt, false);
@@ -590,7 +722,7 @@ impl Solver {
                 if w.gradient_correction {
                     let mut corr = std::mem::take(&mut self.correction);
                     corr.resize(acc.len(), Mat3::identity());
-                    let (f, cells) = (self.fields(), &self.cells);
+                    let (f, cells) = (self.fields(), self.water_lists());
                     par_map(&mut corr, |i| {
                         if f.kind[i] != Kind::Wall {
                             correction_matrix(&f, cells, i)
@@ -614,7 +746,7 @@ impl Solver {
                     };
                     *pr2 = pressure[i] / (rho[i] * rho[i]);
                 });
-                let (view, cells) = (self.water_view(w), &self.cells);
+                let (view, cells) = (self.water_view(w), self.water_lists());
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if view.f.kind[i] != Kind::Wall {
                         water_acceleration(&view, cells, i)

@@ -1,7 +1,7 @@
 //! The parallel loops of the solver: the only place that names rayon. Each loop writes one
 //! slot per particle, so results are independent of the thread count.
 
-use crate::math::Real;
+use crate::math::{Real, Vec3};
 use rayon::prelude::*;
 
 const CHUNK: usize = 512;
@@ -66,4 +66,26 @@ pub fn par_min(n: usize, f: impl Fn(usize) -> u32 + Sync + Send) -> u32 {
         .with_min_len(CHUNK)
         .map(f)
         .reduce(|| u32::MAX, u32::min)
+}
+
+/// The componentwise smallest and largest of `f(i)` over all particles (exact, so independent
+/// of the order; zeros if there are none).
+pub fn par_bounds(n: usize, f: impl Fn(usize) -> Vec3 + Sync + Send) -> (Vec3, Vec3) {
+    if n == 0 {
+        return (Vec3::zeros(), Vec3::zeros());
+    }
+    let first = f(0);
+    (0..n)
+        .into_par_iter()
+        .with_min_len(CHUNK)
+        .map(|i| {
+            let v = f(i);
+            (v, v)
+        })
+        .reduce(|| (first, first), |(a, b), (c, d)| (a.inf(&c), b.sup(&d)))
+}
+
+/// `f(k, &mut a[k])` for every item of a short list of large work items (one per task).
+pub fn par_each<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
+    a.par_iter_mut().enumerate().for_each(|(k, x)| f(k, x));
 }

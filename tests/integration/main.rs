@@ -14,3 +14,4 @@ mod rigid;
 mod robustness;
 mod scenarios;
 mod soil;
+mod verlet;

@@ -88,12 +88,22 @@ fn resume_matches(name: &str, end: &str) {
     )
     .unwrap();
     assert_eq!(resumed.summary.timing.steps, full.summary.timing.steps);
+    assert_eq!(
+        resumed.summary.timing.neighbour_builds,
+        full.summary.timing.neighbour_builds
+    );
+    assert!(
+        full.summary.timing.neighbour_builds >= 5,
+        "the run must rebuild its neighbours on both sides of the stop"
+    );
     assert_same_outputs(&whole, &parts);
 }
 
 #[test]
 fn resumed_water_run_writes_the_same_bytes() {
-    resume_matches("dam-break", "0.01");
+    // 0.05 s: about 380 steps, over which the collapsing column rebuilds its Verlet lists
+    // about 17 times, so the run stops and resumes between two builds.
+    resume_matches("dam-break", "0.05");
 }
 
 #[test]

@@ -12,7 +12,7 @@
 //!   by friction).
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::CellList;
+use crate::neighbors::Neighbors;
 use crate::particles::Kind;
 use crate::physics::soil::wall_friction_coulomb::CoulombWall;
 use crate::physics::viscosity::monaghan_pi;
@@ -37,7 +37,7 @@ pub struct SoilView<'a> {
 
 /// Momentum of soil particle `i`, and its in-support neighbour count.
 #[inline]
-pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32) {
+pub fn soil_acceleration(v: &SoilView, cells: &impl Neighbors, i: usize) -> (Vec3, u32) {
     let s = &v.soil;
     let h = v.f.kernel.h;
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
@@ -93,7 +93,7 @@ pub fn soil_acceleration(v: &SoilView, cells: &CellList, i: usize) -> (Vec3, u32
 
 /// `(Dρ/Dt, L)` of soil particle `i` with the current velocities.
 #[inline]
-pub fn soil_continuity(f: &Fields, cells: &CellList, i: usize) -> (Real, Mat3) {
+pub fn soil_continuity(f: &Fields, cells: &impl Neighbors, i: usize) -> (Real, Mat3) {
     let vi = f.vel[i];
     let mut drho = 0.0;
     let mut l = Mat3::zeros();

@@ -1,0 +1,151 @@
+//! Verlet neighbour lists (Verlet 1967, Phys. Rev. 159, 98-103): the particles closer than the
+//! support `r` plus a skin `s`, found once by a scan of the cell list and reused for every pass
+//! of the following steps while no pair inside the support can be missing. A pass then visits
+//! about 75 listed candidates per particle instead of the 280 of the cell stencil, and the cell
+//! scan is paid once per build.
+//!
+//! When to rebuild: a pair closer than `r` now but not listed was `r + s` apart or more at the
+//! build, so its displacements since differ by more than `s`: `|d_i - d_j| > s`. For any vector
+//! `u`, `|d_i - d_j| <= |d_i - u| + |d_j - u|`; with `u` the centre of the box that bounds every
+//! displacement, both terms are at most half the box's diagonal. So the lists hold while that
+//! diagonal is at most `s`. This is the usual "a particle moved half the skin" test made blind
+//! to a common motion: a block of water moving at 3 m/s past fixed walls spans displacements
+//! from 0 to its own, and keeps its lists twice as long as with the usual test.
+//!
+//! Each list keeps the order of the cell scan that built it, so a pass over the lists visits the
+//! pairs in the order, and gives the bits, of a pass scanning the cells of the same sort.
+//! Wall particles list only medium and body particles: the wall stage reads nothing else.
+
+use super::{CellList, Domain, Neighbors};
+use crate::math::{Real, Vec3};
+use crate::particles::Kind;
+use crate::solver::parallel::{par_bounds, par_each};
+
+/// Particles per block of lists. Blocks are built in parallel, each into its own buffers,
+/// so a build scans the cells once and copies nothing.
+const BLOCK: usize = 1024;
+
+/// The lists of a block of `BLOCK` consecutive sorted particles.
+#[derive(Clone, Debug, Default)]
+struct Block {
+    /// `neighbours[start[k]..start[k + 1]]` is the list of the block's `k`-th particle.
+    start: Vec<u32>,
+    neighbours: Vec<u32>,
+}
+
+/// The lists of every particle, and the positions they were built from.
+#[derive(Clone, Debug)]
+pub struct VerletLists {
+    domain: Domain,
+    periodic: bool,
+    radius: Real,
+    skin: Real,
+    blocks: Vec<Block>,
+    /// Positions at the last build (m), in the particles' order.
+    origin: Vec<Vec3>,
+}
+
+impl VerletLists {
+    /// Empty lists for neighbours closer than `radius` with a skin of `skin` (m); `build`
+    /// fills them.
+    pub fn new(domain: Domain, radius: Real, skin: Real) -> Self {
+        Self {
+            periodic: domain.periodic.iter().any(|&p| p),
+            domain,
+            radius,
+            skin,
+            blocks: Vec::new(),
+            origin: Vec::new(),
+        }
+    }
+
+    /// Skin (m).
+    pub fn skin(&self) -> Real {
+        self.skin
+    }
+
+    /// Positions the lists were built from.
+    pub fn origin(&self) -> &[Vec3] {
+        &self.origin
+    }
+
+    /// Rebuilds every list from `cells` (sorted by `pos`, built with this skin). Wall particles
+    /// without medium in their stencil (`medium_before`, see [`Neighbors::any_medium_near`])
+    /// get empty lists without a scan.
+    pub fn build(&mut self, cells: &CellList, pos: &[Vec3], kind: &[Kind], medium_before: &[u32]) {
+        let n = pos.len();
+        self.origin.clear();
+        self.origin.extend_from_slice(pos);
+        self.blocks.resize(n.div_ceil(BLOCK), Block::default());
+        par_each(&mut self.blocks, |b, block| {
+            block.start.clear();
+            block.neighbours.clear();
+            block.start.push(0);
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                if kind[i] != Kind::Wall {
+                    cells.for_each_candidate(i, pos, |j| block.neighbours.push(j as u32));
+                } else if cells.any_in_stencil(i, medium_before) {
+                    cells.for_each_candidate(i, pos, |j| {
+                        if kind[j] != Kind::Wall {
+                            block.neighbours.push(j as u32)
+                        }
+                    });
+                }
+                block.start.push(block.neighbours.len() as u32);
+            }
+        });
+    }
+
+    /// Whether the lists may miss a pair: the box bounding the particles' displacements since
+    /// the last build has a diagonal longer than the skin (module doc), or there was no build,
+    /// or the particle count changed.
+    pub fn stale(&self, pos: &[Vec3]) -> bool {
+        if self.origin.len() != pos.len() || self.blocks.is_empty() {
+            return true;
+        }
+        let (lo, hi) = par_bounds(pos.len(), |i| pos[i] - self.origin[i]);
+        (hi - lo).norm_squared() > self.skin * self.skin
+    }
+
+    /// Listed candidates, summed over all particles (for the memory and cost figures).
+    pub fn len(&self) -> usize {
+        self.blocks.iter().map(|b| b.neighbours.len()).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    #[inline(always)]
+    fn list(&self, i: usize) -> &[u32] {
+        let block = &self.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        &block.neighbours[block.start[k] as usize..block.start[k + 1] as usize]
+    }
+}
+
+impl Neighbors for VerletLists {
+    /// The listed candidates of `i` inside the support, in the order of the building scan.
+    /// `pos` may have moved since the build (by less than half the skin), and may have crossed
+    /// a periodic face: `x_i - x_j` is taken to its nearest image.
+    #[inline(always)]
+    fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
+        let r2max = self.radius * self.radius;
+        let xi = pos[i];
+        for &j in self.list(i) {
+            let j = j as usize;
+            let mut xij = xi - pos[j];
+            if self.periodic {
+                xij = self.domain.nearest_image(xij);
+            }
+            let r2 = xij.norm_squared();
+            if r2 < r2max {
+                f(j, xij, r2.sqrt());
+            }
+        }
+    }
+
+    fn any_medium_near(&self, i: usize, _medium_before: &[u32]) -> bool {
+        !self.list(i).is_empty()
+    }
+}
