@@ -107,15 +107,15 @@ fn water_box_text(spacing: f64) -> String {
 /// `2 sqrt(g H)` of Ritter's dam-break solution for the 0.6 m column, which a dam break's
 /// fastest particles approach but hardly pass. Water at rest would keep its Verlet lists for
 /// ever and time a step without their rebuilds; moving at this speed past the fixed walls
-/// (the dam break), or in a shear flow of this amplitude (the periodic box, which has no walls
-/// and whose lists a common motion would not age), the lists are rebuilt at least as often as
-/// in the fastest part of a dam break, whatever the size.
+/// (the dam break), or in a shear flow whose speeds span the same range (the periodic box,
+/// which has no walls, and whose lists a common motion would not age), the lists are rebuilt
+/// at least as often as in the fastest part of a dam break, whatever the size.
 pub fn flow_speed() -> f64 {
     2.0 * (9.81_f64 * 0.6).sqrt()
 }
 
 /// Sets the water of a water scene in motion (see [`flow_speed`]): along x at the flow speed
-/// in the tank, `u_x = U sin(2 pi y / L)` in the periodic box.
+/// in the tank, `u_x = (U / 2) sin(2 pi y / L)` in the periodic box.
 fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
     let u = flow_speed();
     let p = &mut s.scene.particles;
@@ -123,7 +123,9 @@ fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
         match (kind, *k) {
             (_, Kind::Wall) | (SceneType::Soil | SceneType::SoilWithBody, _) => {}
             (SceneType::Water, _) => v.x += u,
-            (SceneType::WaterBox, _) => v.x += u * (2.0 * std::f64::consts::PI * x.y / BOX).sin(),
+            (SceneType::WaterBox, _) => {
+                v.x += 0.5 * u * (2.0 * std::f64::consts::PI * x.y / BOX).sin()
+            }
         }
     }
     s

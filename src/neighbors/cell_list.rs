@@ -208,12 +208,19 @@ impl CellList {
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
-        self.scan(i, pos, self.radius, stencil.as_slice(), &mut f);
+        self.scan(
+            i,
+            pos,
+            self.radius,
+            stencil.as_slice(),
+            &mut |j, xij, r, _| f(j, xij, r),
+        );
     }
 
     /// As [`CellList::for_each_neighbor`], but for every particle closer than `radius + skin`
-    /// (the candidates of a Verlet list), called with its index alone.
-    pub fn for_each_candidate(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize)) {
+    /// (the candidates of a Verlet list), called with its index and the periodic image shift
+    /// added to `x_i - x_j` (zero off the periodic faces).
+    pub fn for_each_candidate(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, &Vec3)) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
         self.scan(
@@ -221,7 +228,7 @@ impl CellList {
             pos,
             self.radius + self.skin,
             stencil.as_slice(),
-            &mut |j, _, _| f(j),
+            &mut |j, _, _, shift| f(j, shift),
         );
     }
 
@@ -301,7 +308,7 @@ impl CellList {
         pos: &[Vec3],
         radius: Real,
         ranges: &[Range],
-        f: &mut impl FnMut(usize, Vec3, Real),
+        f: &mut impl FnMut(usize, Vec3, Real, &Vec3),
     ) {
         let r2max = radius * radius;
         let xi = pos[i];
@@ -314,7 +321,7 @@ impl CellList {
                 let r2 = xij.norm_squared();
                 let j = s + k;
                 if r2 < r2max && j != i {
-                    f(j, xij, r2.sqrt());
+                    f(j, xij, r2.sqrt(), &r.shift);
                 }
             }
         }

@@ -12,14 +12,21 @@
 //! to a common motion: a block of water moving at 3 m/s past fixed walls spans displacements
 //! from 0 to its own, and keeps its lists twice as long as with the usual test.
 //!
-//! Each list keeps the order of the cell scan that built it, so a pass over the lists visits the
-//! pairs in the order, and gives the bits, of a pass scanning the cells of the same sort.
+//! Each list keeps the order of the cell scan that built it, and the periodic image shift the
+//! scan added to `x_i - x_j` (a code in the top bits of each entry), so a pass over the lists
+//! visits the pairs in the order, and gives the bits, of a pass scanning the cells of the same
+//! sort, without a minimum-image test per candidate.
 //! Wall particles list only medium and body particles: the wall stage reads nothing else.
 
 use super::{CellList, Domain, Neighbors};
 use crate::math::{Real, Vec3};
 use crate::particles::Kind;
 use crate::solver::parallel::{par_bounds, par_each};
+
+/// Most particles the lists can index: the top bits of an entry hold its image-shift code.
+pub const MAX_PARTICLES: usize = 1 << SHIFT_BITS;
+const SHIFT_BITS: u32 = 27;
+const INDEX_MASK: u32 = (1 << SHIFT_BITS) - 1;
 
 /// Particles per block of lists. Blocks are built in parallel, each into its own buffers,
 /// so a build scans the cells once and copies nothing.
@@ -36,8 +43,9 @@ struct Block {
 /// The lists of every particle, and the positions they were built from.
 #[derive(Clone, Debug)]
 pub struct VerletLists {
-    domain: Domain,
     periodic: bool,
+    /// The 27 image shifts, by code `c_x + 3 c_y + 9 c_z` (per axis 0: none, 1: `+L`, 2: `-L`).
+    shifts: [Vec3; 27],
     radius: Real,
     skin: Real,
     blocks: Vec<Block>,
@@ -49,9 +57,19 @@ impl VerletLists {
     /// Empty lists for neighbours closer than `radius` with a skin of `skin` (m); `build`
     /// fills them.
     pub fn new(domain: Domain, radius: Real, skin: Real) -> Self {
+        let length = domain.length();
+        let shifts = std::array::from_fn(|code| {
+            let mut s = Vec3::zeros();
+            let mut c = code;
+            for a in 0..3 {
+                s[a] = [0.0, length[a], -length[a]][c % 3];
+                c /= 3;
+            }
+            s
+        });
         Self {
             periodic: domain.periodic.iter().any(|&p| p),
-            domain,
+            shifts,
             radius,
             skin,
             blocks: Vec::new(),
@@ -71,9 +89,28 @@ impl VerletLists {
 
     /// Rebuilds every list from `cells` (sorted by `pos`, built with this skin). Wall particles
     /// without medium in their stencil (`medium_before`, see [`Neighbors::any_medium_near`])
-    /// get empty lists without a scan.
+    /// get empty lists without a scan. At most [`MAX_PARTICLES`] particles.
     pub fn build(&mut self, cells: &CellList, pos: &[Vec3], kind: &[Kind], medium_before: &[u32]) {
         let n = pos.len();
+        assert!(
+            n <= MAX_PARTICLES,
+            "Verlet lists index at most 2^27 particles"
+        );
+        // An entry: the neighbour's index, and the code of the shift in the top bits.
+        let entry = |j: usize, shift: &Vec3| {
+            let mut code = 0;
+            for a in (0..3).rev() {
+                code = 3 * code
+                    + if shift[a] > 0.0 {
+                        1
+                    } else if shift[a] < 0.0 {
+                        2
+                    } else {
+                        0
+                    };
+            }
+            j as u32 | (code << SHIFT_BITS)
+        };
         self.origin.clear();
         self.origin.extend_from_slice(pos);
         self.blocks.resize(n.div_ceil(BLOCK), Block::default());
@@ -83,11 +120,11 @@ impl VerletLists {
             block.start.push(0);
             for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
                 if kind[i] != Kind::Wall {
-                    cells.for_each_candidate(i, pos, |j| block.neighbours.push(j as u32));
+                    cells.for_each_candidate(i, pos, |j, s| block.neighbours.push(entry(j, s)));
                 } else if cells.any_in_stencil(i, medium_before) {
-                    cells.for_each_candidate(i, pos, |j| {
+                    cells.for_each_candidate(i, pos, |j, s| {
                         if kind[j] != Kind::Wall {
-                            block.neighbours.push(j as u32)
+                            block.neighbours.push(entry(j, s))
                         }
                     });
                 }
@@ -126,17 +163,18 @@ impl VerletLists {
 
 impl Neighbors for VerletLists {
     /// The listed candidates of `i` inside the support, in the order of the building scan.
-    /// `pos` may have moved since the build (by less than half the skin), and may have crossed
-    /// a periodic face: `x_i - x_j` is taken to its nearest image.
+    /// `pos` may have moved since the build (while `stale` is false), but not been wrapped
+    /// across a periodic face (the solver wraps at the sort): `x_i - x_j` takes the image
+    /// shift of the build, as the cell scan does.
     #[inline(always)]
     fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
         let r2max = self.radius * self.radius;
         let xi = pos[i];
-        for &j in self.list(i) {
-            let j = j as usize;
+        for &e in self.list(i) {
+            let j = (e & INDEX_MASK) as usize;
             let mut xij = xi - pos[j];
             if self.periodic {
-                xij = self.domain.nearest_image(xij);
+                xij += self.shifts[(e >> SHIFT_BITS) as usize];
             }
             let r2 = xij.norm_squared();
             if r2 < r2max {

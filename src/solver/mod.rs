@@ -160,6 +160,13 @@ impl Solver {
         let support = scene.kernel.support();
         let (cells, lists) = match medium {
             Medium::Water(_) => {
+                if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
+                    return Err(format!(
+                        "{} particles: a water scene holds at most {}",
+                        scene.particles.len(),
+                        crate::neighbors::verlet_list::MAX_PARTICLES
+                    ));
+                }
                 let skin = SKIN * support;
                 let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
                 (
