@@ -218,9 +218,14 @@ impl CellList {
     }
 
     /// As [`CellList::for_each_neighbor`], but for every particle closer than `radius + skin`
-    /// (the candidates of a Verlet list), called with its index and the periodic image shift
-    /// added to `x_i - x_j` (zero off the periodic faces).
-    pub fn for_each_candidate(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, &Vec3)) {
+    /// (the candidates of a Verlet list), called with its index, its distance and the periodic
+    /// image shift added to `x_i - x_j` (zero off the periodic faces).
+    pub fn for_each_candidate(
+        &self,
+        i: usize,
+        pos: &[Vec3],
+        mut f: impl FnMut(usize, Real, &Vec3),
+    ) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
         self.scan(
@@ -228,7 +233,7 @@ impl CellList {
             pos,
             self.radius + self.skin,
             stencil.as_slice(),
-            &mut |j, _, _, shift| f(j, shift),
+            &mut |j, _, r, shift| f(j, r, shift),
         );
     }
 

@@ -12,10 +12,13 @@
 //! to a common motion: a block of water moving at 3 m/s past fixed walls spans displacements
 //! from 0 to its own, and keeps its lists twice as long as with the usual test.
 //!
-//! Each list keeps the order of the cell scan that built it, and the periodic image shift the
-//! scan added to `x_i - x_j` (a code in the top bits of each entry), so a pass over the lists
-//! visits the pairs in the order, and gives the bits, of a pass scanning the cells of the same
-//! sort, without a minimum-image test per candidate.
+//! Each list holds, in the order of the cell scan that built it, first the candidates that
+//! were within half the support at the build, then those within the support, then those in the
+//! skin; each entry carries the periodic image shift the scan added to `x_i - x_j` (a code in
+//! its top bits), so that a pass needs no minimum-image test. The grouping is for the branch
+//! predictor: the in-support test of a pass and the cubic spline's two pieces then change
+//! outcome about twice per list instead of at random (cachegrind, 20k dam break: these two
+//! branches were 57 % of a water run's mispredicted branches, most of them the in-support test).
 //! Wall particles list only medium and body particles: the wall stage reads nothing else.
 
 use super::{CellList, Domain, Neighbors};
@@ -38,6 +41,11 @@ struct Block {
     /// `neighbours[start[k]..start[k + 1]]` is the list of the block's `k`-th particle.
     start: Vec<u32>,
     neighbours: Vec<u32>,
+    /// Scratch of a build: a particle's candidates within half the support, in the outer half,
+    /// and in the skin.
+    inner: Vec<u32>,
+    outer: Vec<u32>,
+    skin: Vec<u32>,
 }
 
 /// The lists of every particle, and the positions they were built from.
@@ -114,21 +122,42 @@ impl VerletLists {
         self.origin.clear();
         self.origin.extend_from_slice(pos);
         self.blocks.resize(n.div_ceil(BLOCK), Block::default());
+        let (radius, half) = (self.radius, 0.5 * self.radius);
         par_each(&mut self.blocks, |b, block| {
-            block.start.clear();
-            block.neighbours.clear();
-            block.start.push(0);
+            let Block {
+                start,
+                neighbours,
+                inner,
+                outer,
+                skin,
+            } = block;
+            start.clear();
+            neighbours.clear();
+            start.push(0);
             for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                if kind[i] != Kind::Wall {
-                    cells.for_each_candidate(i, pos, |j, s| block.neighbours.push(entry(j, s)));
-                } else if cells.any_in_stencil(i, medium_before) {
-                    cells.for_each_candidate(i, pos, |j, s| {
-                        if kind[j] != Kind::Wall {
-                            block.neighbours.push(entry(j, s))
+                let wall = kind[i] == Kind::Wall;
+                inner.clear();
+                outer.clear();
+                skin.clear();
+                if !wall || cells.any_in_stencil(i, medium_before) {
+                    cells.for_each_candidate(i, pos, |j, r, s| {
+                        if wall && kind[j] == Kind::Wall {
+                            return;
+                        }
+                        let e = entry(j, s);
+                        if r < half {
+                            inner.push(e);
+                        } else if r < radius {
+                            outer.push(e);
+                        } else {
+                            skin.push(e);
                         }
                     });
                 }
-                block.start.push(block.neighbours.len() as u32);
+                neighbours.extend_from_slice(inner);
+                neighbours.extend_from_slice(outer);
+                neighbours.extend_from_slice(skin);
+                start.push(neighbours.len() as u32);
             }
         });
     }

@@ -27,6 +27,9 @@ pub struct WaterView<'a> {
     pub pressure: &'a [Real],
     /// `p/ρ²` of each particle, computed once per step.
     pub p_rho2: &'a [Real],
+    /// `m/ρ` of each particle, computed once per step (the force pass's, read by the
+    /// continuity pass of the same step: the density has not changed in between).
+    pub volume: &'a [Real],
     /// Bonet & Lok correction matrix of each particle (empty: no correction).
     pub correction: &'a [Mat3],
 }
@@ -103,8 +106,7 @@ pub fn water_continuity(v: &WaterView, cells: &impl Neighbors, i: usize) -> Real
             } else {
                 0.0
             };
-            let rhoj = v.f.rho[j];
-            diff += -2.0 * (rhoj - rhoi - hydro) * f * v.f.mass[j] / rhoj;
+            diff += -2.0 * (v.f.rho[j] - rhoi - hydro) * f * v.volume[j];
         }
     });
     drho + w.delta * v.f.kernel.h * w.eos.c0 * diff

@@ -130,6 +130,8 @@ pub struct Solver {
     sound: Vec<Real>,
     /// `p/ρ²` of each particle (water scenes), computed once per step for the momentum pairs.
     p_rho2: Vec<Real>,
+    /// Volume `m/ρ` of each particle (water scenes), for the density diffusion's pairs.
+    volume: Vec<Real>,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -207,6 +209,7 @@ impl Solver {
             visc_vel: vec![Vec3::zeros(); n],
             sound: Vec::new(),
             p_rho2: Vec::new(),
+            volume: Vec::new(),
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -223,6 +226,7 @@ impl Solver {
         if let Medium::Water(w) = medium {
             s.sound = vec![0.0; n];
             s.p_rho2 = vec![0.0; n];
+            s.volume = vec![0.0; n];
             s.body_eos = s
                 .scene
                 .bodies
@@ -450,6 +454,7 @@ impl Solver {
             sound: &self.sound,
             pressure: &p.pressure,
             p_rho2: &self.p_rho2,
+            volume: &self.volume,
             correction: &self.correction,
         }
     }
@@ -745,14 +750,20 @@ impl Solver {
                     &self.scene.particles.body,
                     &self.body_eos,
                 );
-                let pressure = &self.scene.particles.pressure;
-                par_zip2(&mut self.sound, &mut self.p_rho2, |i, c, pr2| {
-                    *c = match kind[i] {
-                        Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
-                        _ => w.eos.sound_speed(rho[i]),
-                    };
-                    *pr2 = pressure[i] / (rho[i] * rho[i]);
-                });
+                let (pressure, mass) = (&self.scene.particles.pressure, &self.scene.particles.mass);
+                par_zip3(
+                    &mut self.sound,
+                    &mut self.p_rho2,
+                    &mut self.volume,
+                    |i, c, pr2, vol| {
+                        *c = match kind[i] {
+                            Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
+                            _ => w.eos.sound_speed(rho[i]),
+                        };
+                        *pr2 = pressure[i] / (rho[i] * rho[i]);
+                        *vol = mass[i] / rho[i];
+                    },
+                );
                 let (view, cells) = (self.water_view(w), self.water_lists());
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if view.f.kind[i] != Kind::Wall {

@@ -1,7 +1,8 @@
 //! The Verlet lists find exactly the brute-force neighbours after the particles move, as long as
 //! they say they still hold (random clouds and motions, proptest, with and without periodic
 //! axes), a common motion of every particle does not age them, and a pass over them visits
-//! the pairs of a cell scan of the same sort in the same order, with the same bits.
+//! the pairs of a cell scan of the same sort, with the same bits, in a fixed order: within half
+//! the support first, then the rest of the support, each in the scan's order.
 use proptest::prelude::*;
 use sphpms::math::Vec3;
 use sphpms::neighbors::{brute_force, CellList, Domain, Neighbors, VerletLists};
@@ -99,7 +100,7 @@ fn a_common_motion_does_not_age_the_lists_but_a_relative_one_does() {
 }
 
 #[test]
-fn a_pass_over_the_lists_gives_the_bits_of_a_cell_scan() {
+fn a_pass_over_the_lists_gives_the_pairs_and_bits_of_a_cell_scan() {
     let seed: Vec<(f64, f64, f64)> = (0..400)
         .map(|k| {
             let t = k as f64;
@@ -116,7 +117,11 @@ fn a_pass_over_the_lists_gives_the_bits_of_a_cell_scan() {
             let (mut a, mut b) = (Vec::new(), Vec::new());
             cells.for_each_neighbor(i, &sorted, |j, xij, r| a.push((j, xij, r)));
             lists.for_each_neighbor(i, &sorted, |j, xij, r| b.push((j, xij, r)));
-            assert_eq!(a, b, "particle {i}, periodic {periodic:?}");
+            // The scan's order, the pairs within half the support moved to the front.
+            let half = 0.5 * RADIUS;
+            let (mut near, far): (Vec<_>, Vec<_>) = a.into_iter().partition(|p| p.2 < half);
+            near.extend(far);
+            assert_eq!(near, b, "particle {i}, periodic {periodic:?}");
         }
     }
 }
