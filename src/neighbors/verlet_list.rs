@@ -1,8 +1,8 @@
 //! Verlet neighbour lists (Verlet 1967, Phys. Rev. 159, 98-103): the particles closer than the
 //! support `r` plus a skin `s`, found once by a scan of the cell list and reused for every pass
 //! of the following steps while no pair inside the support can be missing. A pass then visits
-//! about 75 listed candidates per particle instead of the 280 of the cell stencil, and the cell
-//! scan is paid once per build.
+//! about 84 listed candidates per particle (skin 0.15 support, 55 in the support) instead of the
+//! 310 of the cell stencil, and the cell scan is paid once per build.
 //!
 //! When to rebuild: a pair closer than `r` now but not listed was `r + s` apart or more at the
 //! build, so its displacements since differ by more than `s`: `|d_i - d_j| > s`. For any vector

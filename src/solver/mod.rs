@@ -42,9 +42,12 @@ use crate::scenario::Scene;
 use parallel::{par_for, par_map, par_max, par_zip2, par_zip3};
 pub use timestep::BlowUp;
 
-/// Skin of the water's Verlet lists, as a fraction of the kernel support: the lists are rebuilt
-/// once a particle has moved half of it.
-const SKIN: Real = 0.1;
+/// Skin of the water's Verlet lists, as a fraction of the kernel support (rebuilt once the
+/// particles' displacements span more than it, `neighbors::verlet_list`). Against 0.1, with
+/// the lists grouped by distance: 10-15 % faster steps in alternating runs of the bench's
+/// 200k dam break, 5 % fewer instructions and 16 % fewer mispredicted branches (cachegrind,
+/// 20k, 40 steps); 0.2 was no faster than 0.15.
+const SKIN: Real = 0.15;
 
 /// A stage of the step that the benchmarks time on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
