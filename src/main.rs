@@ -51,7 +51,7 @@ enum Command {
         /// Approximate particle counts of the scenes.
         #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
         sizes: Vec<usize>,
-        /// Timed steps per scene (after 2 warm-up steps); fewer for the largest sizes.
+        /// Timed steps per scene (after 2 warm-up steps); fewer for the largest sizes (at least 10).
         #[arg(long, default_value_t = 20)]
         steps: u64,
         /// Output folder.
@@ -234,10 +234,12 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
     let mut rows = Vec::new();
     for kind in SceneType::ALL {
         for &n in sizes {
-            // Keep each measurement to a few seconds: fewer steps for large scenes.
+            // Keep each measurement to a few seconds: fewer steps for large scenes, but at least
+            // 10, so that a water scene's timed steps include a build of its Verlet lists
+            // (about every 7 steps in the bench's flows).
             let k = (steps as f64 * (200_000.0 / n as f64).min(1.0))
                 .ceil()
-                .max(3.0) as u64;
+                .max(10.0) as u64;
             let mut counts = vec![threads];
             if threads > 1 && n == sizes[sizes.len() / 2] {
                 counts.push(1);
