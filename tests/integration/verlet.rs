@@ -35,6 +35,20 @@ fn built(domain: &Domain, seed: &[(f64, f64, f64)]) -> (Vec<Vec3>, CellList, Ver
     (sorted, cells, lists)
 }
 
+/// `n` points spread over the unit cube (a Kronecker sequence).
+fn spread(n: usize) -> Vec<(f64, f64, f64)> {
+    (0..n)
+        .map(|k| {
+            let t = k as f64;
+            (
+                (t * 0.618).fract(),
+                (t * 0.414).fract(),
+                (t * 0.732).fract(),
+            )
+        })
+        .collect()
+}
+
 fn listed(lists: &VerletLists, pos: &[Vec3], i: usize) -> Vec<usize> {
     let mut found = Vec::new();
     lists.for_each_neighbor(i, pos, |j, xij, r| {
@@ -76,16 +90,7 @@ proptest! {
 
 #[test]
 fn a_common_motion_does_not_age_the_lists_but_a_relative_one_does() {
-    let seed: Vec<(f64, f64, f64)> = (0..200)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618).fract(),
-                (t * 0.414).fract(),
-                (t * 0.732).fract(),
-            )
-        })
-        .collect();
+    let seed = spread(200);
     let (sorted, _, lists) = built(&domain([false; 3]), &seed);
     let along: Vec<Vec3> = sorted
         .iter()
@@ -101,16 +106,7 @@ fn a_common_motion_does_not_age_the_lists_but_a_relative_one_does() {
 
 #[test]
 fn a_pass_over_the_lists_gives_the_pairs_and_bits_of_a_cell_scan() {
-    let seed: Vec<(f64, f64, f64)> = (0..400)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618).fract(),
-                (t * 0.414).fract(),
-                (t * 0.732).fract(),
-            )
-        })
-        .collect();
+    let seed = spread(400);
     for periodic in [[false; 3], [true, false, true]] {
         let (sorted, cells, lists) = built(&domain(periodic), &seed);
         for i in 0..sorted.len() {
@@ -128,16 +124,7 @@ fn a_pass_over_the_lists_gives_the_pairs_and_bits_of_a_cell_scan() {
 
 #[test]
 fn wall_particles_list_only_the_medium() {
-    let seed: Vec<(f64, f64, f64)> = (0..300)
-        .map(|k| {
-            let t = k as f64;
-            (
-                (t * 0.618).fract(),
-                (t * 0.414).fract(),
-                (t * 0.732).fract(),
-            )
-        })
-        .collect();
+    let seed = spread(300);
     let (sorted, cells, mut lists) = built(&domain([false; 3]), &seed);
     let kind: Vec<Kind> = (0..sorted.len())
         .map(|k| if k % 3 == 0 { Kind::Wall } else { Kind::Medium })
