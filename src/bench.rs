@@ -114,18 +114,26 @@ pub fn flow_speed() -> f64 {
     2.0 * (9.81_f64 * 0.6).sqrt()
 }
 
+/// Spacings per wavelength of the periodic box's shear flow, about: the wavelength is the box
+/// over a whole number of waves.
+const SHEAR_WAVELENGTH: f64 = 27.0;
+
 /// Sets the water of a water scene in motion (see [`flow_speed`]): along x at the flow speed
-/// in the tank, `u_x = (U / 2) sin(2 pi y / L)` in the periodic box.
+/// in the tank, `u_x = (U / 2) sin(2 pi y / λ)` in the periodic box, with the wavelength λ
+/// about 27 spacings at every size (the whole box at 20k particles, a quarter of it at 1M), so
+/// that the lattice is sheared by the same strain per step at every size: with one wave
+/// across the box at every size, the 20k box was strained 3.7 times more per step than the
+/// 1M one, and its neighbour count rose from 56 to 58 over the timed steps.
 fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
     let u = flow_speed();
+    let waves = (BOX / s.scene.dx / SHEAR_WAVELENGTH).round().max(1.0);
+    let wavenumber = 2.0 * std::f64::consts::PI * waves / BOX;
     let p = &mut s.scene.particles;
     for ((v, x), k) in p.vel.iter_mut().zip(&p.pos).zip(&p.kind) {
         match (kind, *k) {
             (_, Kind::Wall) | (SceneType::Soil | SceneType::SoilWithBody, _) => {}
             (SceneType::Water, _) => v.x += u,
-            (SceneType::WaterBox, _) => {
-                v.x += 0.5 * u * (2.0 * std::f64::consts::PI * x.y / BOX).sin()
-            }
+            (SceneType::WaterBox, _) => v.x += 0.5 * u * (wavenumber * x.y).sin(),
         }
     }
     s
