@@ -208,33 +208,28 @@ impl CellList {
     pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
-        self.scan(
-            i,
-            pos,
-            self.radius,
-            stencil.as_slice(),
-            &mut |j, xij, r, _| f(j, xij, r),
-        );
+        self.scan(i, pos, self.radius, stencil.as_slice(), &mut f);
     }
 
     /// As [`CellList::for_each_neighbor`], but for every particle closer than `radius + skin`
-    /// (the candidates of a Verlet list), called with its index, its distance and the periodic
-    /// image shift added to `x_i - x_j` (zero off the periodic faces).
-    pub fn for_each_candidate(
-        &self,
-        i: usize,
-        pos: &[Vec3],
-        mut f: impl FnMut(usize, Real, &Vec3),
-    ) {
+    /// (the candidates of a Verlet list), called with its index, its squared distance and the
+    /// [`image_code`] of the periodic image shift added to `x_i - x_j`.
+    pub fn for_each_candidate(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Real, u32)) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
-        self.scan(
-            i,
-            pos,
-            self.radius + self.skin,
-            stencil.as_slice(),
-            &mut |j, _, r, shift| f(j, r, shift),
-        );
+        let reach = self.radius + self.skin;
+        let (r2max, xi) = (reach * reach, pos[i]);
+        for r in stencil.as_slice() {
+            let code = image_code(&r.shift);
+            let (s, e) = (r.start as usize, r.end as usize);
+            for (k, xj) in pos[s..e].iter().enumerate() {
+                let r2 = ((xi - xj) + r.shift).norm_squared();
+                let j = s + k;
+                if r2 < r2max && j != i {
+                    f(j, r2, code);
+                }
+            }
+        }
     }
 
     /// Whether any particle counted by `prefix` lies in the cells around particle `i`'s:
@@ -313,7 +308,7 @@ impl CellList {
         pos: &[Vec3],
         radius: Real,
         ranges: &[Range],
-        f: &mut impl FnMut(usize, Vec3, Real, &Vec3),
+        f: &mut impl FnMut(usize, Vec3, Real),
     ) {
         let r2max = radius * radius;
         let xi = pos[i];
@@ -326,7 +321,7 @@ impl CellList {
                 let r2 = xij.norm_squared();
                 let j = s + k;
                 if r2 < r2max && j != i {
-                    f(j, xij, r2.sqrt(), &r.shift);
+                    f(j, xij, r2.sqrt());
                 }
             }
         }
@@ -350,6 +345,29 @@ impl CellList {
             None
         }
     }
+}
+
+/// The code of a periodic image shift: `c_x + 3 c_y + 9 c_z`, per axis 0 for none, 1 for `+L`,
+/// 2 for `-L` (27 codes).
+#[inline]
+pub fn image_code(shift: &Vec3) -> u32 {
+    (0..3).rev().fold(0, |code, a| {
+        3 * code + (shift[a] > 0.0) as u32 + 2 * (shift[a] < 0.0) as u32
+    })
+}
+
+/// The 27 image shifts of a domain, indexed by [`image_code`].
+pub fn image_shifts(domain: &Domain) -> [Vec3; 27] {
+    let length = domain.length();
+    std::array::from_fn(|code| {
+        let mut shift = Vec3::zeros();
+        let mut c = code;
+        for a in 0..3 {
+            shift[a] = [0.0, length[a], -length[a]][c % 3];
+            c /= 3;
+        }
+        shift
+    })
 }
 
 /// A run of sorted particles visited by a scan, with the image shift added to `x_i - x_j`.

@@ -21,6 +21,7 @@
 //! branches were 57 % of a water run's mispredicted branches, most of them the in-support test).
 //! Wall particles list only medium and body particles: the wall stage reads nothing else.
 
+use super::cell_list::image_shifts;
 use super::{CellList, Domain, Neighbors};
 use crate::math::{Real, Vec3};
 use crate::particles::Kind;
@@ -65,19 +66,9 @@ impl VerletLists {
     /// Empty lists for neighbours closer than `radius` with a skin of `skin` (m); `build`
     /// fills them.
     pub fn new(domain: Domain, radius: Real, skin: Real) -> Self {
-        let length = domain.length();
-        let shifts = std::array::from_fn(|code| {
-            let mut s = Vec3::zeros();
-            let mut c = code;
-            for a in 0..3 {
-                s[a] = [0.0, length[a], -length[a]][c % 3];
-                c /= 3;
-            }
-            s
-        });
         Self {
             periodic: domain.periodic.iter().any(|&p| p),
-            shifts,
+            shifts: image_shifts(&domain),
             radius,
             skin,
             blocks: Vec::new(),
@@ -104,25 +95,11 @@ impl VerletLists {
             n <= MAX_PARTICLES,
             "Verlet lists index at most 2^27 particles"
         );
-        // An entry: the neighbour's index, and the code of the shift in the top bits.
-        let entry = |j: usize, shift: &Vec3| {
-            let mut code = 0;
-            for a in (0..3).rev() {
-                code = 3 * code
-                    + if shift[a] > 0.0 {
-                        1
-                    } else if shift[a] < 0.0 {
-                        2
-                    } else {
-                        0
-                    };
-            }
-            j as u32 | (code << SHIFT_BITS)
-        };
         self.origin.clear();
         self.origin.extend_from_slice(pos);
         self.blocks.resize(n.div_ceil(BLOCK), Block::default());
-        let (radius, half) = (self.radius, 0.5 * self.radius);
+        // Squared bounds of the groups: half the support, the support.
+        let (half2, radius2) = (0.25 * self.radius * self.radius, self.radius * self.radius);
         par_each(&mut self.blocks, |b, block| {
             let Block {
                 start,
@@ -140,14 +117,15 @@ impl VerletLists {
                 outer.clear();
                 skin.clear();
                 if !wall || cells.any_in_stencil(i, medium_before) {
-                    cells.for_each_candidate(i, pos, |j, r, s| {
+                    cells.for_each_candidate(i, pos, |j, r2, code| {
                         if wall && kind[j] == Kind::Wall {
                             return;
                         }
-                        let e = entry(j, s);
-                        if r < half {
+                        // The neighbour's index, and the code of its image shift in the top bits.
+                        let e = j as u32 | (code << SHIFT_BITS);
+                        if r2 < half2 {
                             inner.push(e);
-                        } else if r < radius {
+                        } else if r2 < radius2 {
                             outer.push(e);
                         } else {
                             skin.push(e);

@@ -376,7 +376,8 @@ impl Solver {
         self.rebuilds += 1;
     }
 
-    /// Stage 2 (and, for Verlet lists, after the drift): sorts unless the lists still hold.
+    /// Stage 2 (and, for Verlet lists, before the continuity pass): sorts unless the lists
+    /// still hold.
     fn sort_if_stale(&mut self, carry_acc: bool) {
         match &self.lists {
             Some(lists) if !lists.stale(&self.scene.particles.pos) => {}
@@ -668,8 +669,11 @@ impl Solver {
         };
         self.last_dt = dt;
         let dt = dt.min(dt_max);
-        // Stages 2 and 3.
-        self.sort_if_stale(false);
+        // Stages 2 and 3. Without bodies nothing has moved since the lists were last checked,
+        // before the last continuity pass (or built: new, sorted, restored).
+        if self.lists.is_none() || !self.scene.bodies.is_empty() {
+            self.sort_if_stale(false);
+        }
         self.walls();
         // Stage 4.
         self.force_pass(dt);
