@@ -621,15 +621,22 @@ impl Solver {
         });
     }
 
-    /// Drift `x += v dt` (with `dt` given) of every medium particle. A particle that crosses a
-    /// periodic face is wrapped back into the domain by the next sort, not here: until then
-    /// it stays next to the cell it is listed in, which the scans' image shifts rely on.
-    fn drift(&mut self, dt: Real) {
+    /// Kick `v += a dt` (damped during the relaxation) and drift `x += v dt` of every medium
+    /// and body particle, in one loop. A particle that crosses a periodic face is wrapped back
+    /// into the domain by the next sort, not here: until then it stays next to the cell it is
+    /// listed in, which the scans' image shifts rely on.
+    fn kick_drift(&mut self, dt: Real) {
+        let damping = if self.time < self.relaxation_time {
+            (-20.0 * dt / self.relaxation_time).exp()
+        } else {
+            1.0
+        };
         let p = &mut self.scene.particles;
-        let (kind, vel) = (&p.kind, &p.vel);
-        par_for(&mut p.pos, |i, x| {
+        let (kind, acc) = (&p.kind, &self.acc);
+        par_zip2(&mut p.vel, &mut p.pos, |i, v, x| {
             if kind[i] != Kind::Wall {
-                *x += vel[i] * dt;
+                *v = (*v + acc[i] * dt) * damping;
+                *x += *v * dt;
             }
         });
     }
@@ -677,21 +684,7 @@ impl Solver {
         self.walls();
         // Stage 4.
         self.force_pass(dt);
-        {
-            let p = &mut self.scene.particles;
-            let (kind, acc) = (&p.kind, &self.acc);
-            let damping = if self.time < self.relaxation_time {
-                (-20.0 * dt / self.relaxation_time).exp()
-            } else {
-                1.0
-            };
-            par_for(&mut p.vel, |i, v| {
-                if kind[i] != Kind::Wall {
-                    *v = (*v + acc[i] * dt) * damping;
-                }
-            });
-        }
-        self.drift(dt);
+        self.kick_drift(dt);
         // Stages 5 to 7.
         self.correct_bodies(dt, true);
         if self.lists.is_some() {
