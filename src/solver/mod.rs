@@ -167,7 +167,7 @@ impl Solver {
             Medium::Water(_) => {
                 if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
                     return Err(format!(
-                        "{} particles: a water scene holds at most {}",
+                        "key `numerics.spacing`: {} particles, more than the {} a water scene can hold",
                         scene.particles.len(),
                         crate::neighbors::verlet_list::MAX_PARTICLES
                     ));
