@@ -1,0 +1,324 @@
+//! The passes of a step over the particles (see the module doc of `solver` for their order):
+//! the walls' Adami state, the force pass with the kick and drift, the continuity pass and the
+//! density update, with the read-only views of the fields they gather from.
+
+use super::parallel::{par_map, par_max, par_zip2, par_zip3};
+use super::{Medium, Solver};
+use crate::math::{Mat3, Real, Vec3};
+use crate::neighbors::{Neighbors, VerletLists};
+use crate::particles::Kind;
+use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterView};
+use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
+use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
+use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
+use crate::physics::walls_adami2012::WallSums;
+use crate::physics::Fields;
+use crate::scenario::build::{SoilModel, WaterModel};
+use crate::scenario::schema::Slip;
+
+/// What the wall stage gives each wall particle (computed in parallel, then written back).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct WallState {
+    visc_vel: Vec3,
+    pressure: Real,
+    /// Density from the pressure (water).
+    rho: Real,
+    /// Extrapolated stress (soil).
+    stress: Mat3,
+}
+
+impl Solver {
+    fn fields(&self) -> Fields<'_> {
+        let p = &self.scene.particles;
+        Fields {
+            kernel: self.scene.kernel,
+            gravity: self.scene.gravity,
+            // Coulomb walls are no-slip walls whose shear the soil pass replaces by friction;
+            // soil's free-slip walls show a mirrored ghost (`walls`).
+            wall_ghosts: self.scene.slip != Slip::FreeSlip
+                || matches!(self.medium, Medium::Soil(_)),
+            kind: &p.kind,
+            pos: &p.pos,
+            vel: &p.vel,
+            visc_vel: &self.visc_vel,
+            rho: &p.rho,
+            mass: &p.mass,
+        }
+    }
+
+    /// The Verlet lists, which every water scene keeps (`Solver::new`).
+    fn water_lists(&self) -> &VerletLists {
+        self.lists
+            .as_ref()
+            .expect("a water scene keeps Verlet lists")
+    }
+
+    fn water_view(&self, w: WaterModel) -> WaterView<'_> {
+        let p = &self.scene.particles;
+        WaterView {
+            f: self.fields(),
+            water: w,
+            sound: &self.sound,
+            pressure: &p.pressure,
+            p_rho2: &self.p_rho2,
+            volume: &self.volume,
+            correction: &self.correction,
+        }
+    }
+
+    fn soil_view(&self, s: SoilModel, dt: Real) -> SoilView<'_> {
+        let p = &self.scene.particles;
+        SoilView {
+            f: self.fields(),
+            soil: s,
+            w_dx: self.scene.kernel.w(self.scene.dx),
+            stress: &p.stress,
+            art: &self.art,
+            wall_friction: self.scene.wall_friction.map(|mu| (mu, dt)),
+            wall_face: &self.scene.wall_face,
+            id: &p.id,
+        }
+    }
+
+    /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
+    pub(super) fn walls(&mut self) {
+        let vel = &self.scene.particles.vel;
+        par_map(&mut self.visc_vel, |i| vel[i]);
+        if !self.has_walls {
+            return;
+        }
+        let mut state = std::mem::take(&mut self.wall_state);
+        match &self.lists {
+            Some(lists) => self.wall_states(lists, &mut state),
+            None => self.wall_states(&self.cells, &mut state),
+        }
+        self.wall_state = state;
+        let p = &mut self.scene.particles;
+        for (&i, w) in self.wall_slots.iter().zip(&self.wall_state) {
+            let i = i as usize;
+            self.visc_vel[i] = w.visc_vel;
+            p.pressure[i] = w.pressure;
+            match self.medium {
+                Medium::Water(_) => p.rho[i] = w.rho,
+                Medium::Soil(_) => p.stress[i] = w.stress,
+            }
+        }
+    }
+
+    /// What stage 3 gives each wall particle, gathered from its medium neighbours.
+    fn wall_states(&self, cells: &impl Neighbors, out: &mut [WallState]) {
+        let p = &self.scene.particles;
+        let (kernel, gravity) = (self.scene.kernel, self.scene.gravity);
+        let soil = matches!(self.medium, Medium::Soil(_));
+        let (kind, pos, vel, rho, pr, stress) =
+            (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
+        let slots = &self.wall_slots;
+        let (free_slip, wall_face, id) = (
+            self.scene.slip == Slip::FreeSlip,
+            &self.scene.wall_face,
+            &p.id,
+        );
+        let medium = self.medium;
+        let medium_before = &self.medium_before;
+        par_map(out, |k| {
+            let mut s = WallSums::default();
+            let i = slots[k] as usize;
+            // A dry wall's sums stay empty: skip the scan (same result, most of a tray's floor).
+            if cells.any_medium_near(i, medium_before) {
+                cells.for_each_neighbor(i, pos, |j, xij, r| {
+                    if kind[j] != Kind::Wall {
+                        let w = kernel.w(r);
+                        s.add(w, pr[j], rho[j], &xij, &vel[j]);
+                        if soil {
+                            s.add_stress(w, &stress[j]);
+                        }
+                    }
+                });
+            }
+            match medium {
+                Medium::Water(w) => {
+                    let pressure = s.pressure(&gravity);
+                    WallState {
+                        visc_vel: s.no_slip_velocity(),
+                        pressure,
+                        rho: w.eos.density(pressure),
+                        stress: Mat3::zeros(),
+                    }
+                }
+                Medium::Soil(_) => {
+                    let (visc_vel, stress) = if free_slip {
+                        s.mirrored(&gravity, &wall_face[id[i] as usize].normal())
+                    } else {
+                        (s.no_slip_velocity(), s.stress(&gravity))
+                    };
+                    WallState {
+                        visc_vel,
+                        pressure: -stress.trace() / 3.0,
+                        rho: 0.0,
+                        stress,
+                    }
+                }
+            }
+        });
+    }
+
+    /// Stage 6's pass: `Dρ/Dt` of every medium and body particle; for soil also the stress,
+    /// advanced in place over `dt` by the Drucker-Prager rate and returned to the yield surface
+    /// (no neighbour reads the stress in this pass), and the pressure `-tr σ / 3`.
+    pub(super) fn continuity(&mut self, dt: Real) {
+        let mut drho = std::mem::take(&mut self.drho);
+        match self.medium {
+            Medium::Water(w) => {
+                let (view, cells) = (self.water_view(w), self.water_lists());
+                par_map(&mut drho, |i| {
+                    if view.f.kind[i] != Kind::Wall {
+                        water_continuity(&view, cells, i)
+                    } else {
+                        0.0
+                    }
+                });
+            }
+            Medium::Soil(s) => {
+                // The stress and pressure are written here and read by no neighbour: take them
+                // out so that the shared read-only view of the other fields can be borrowed.
+                let mut stress = std::mem::take(&mut self.scene.particles.stress);
+                let mut pressure = std::mem::take(&mut self.scene.particles.pressure);
+                let (fields, cells) = (self.fields(), &self.cells);
+                par_zip3(&mut drho, &mut stress, &mut pressure, |i, d, sigma, pr| {
+                    if fields.kind[i] != Kind::Wall {
+                        let (rate, l) = soil_continuity(&fields, cells, i);
+                        *d = rate;
+                        *sigma =
+                            s.dp.return_map(&(*sigma + s.dp.stress_rate(sigma, &l) * dt));
+                        *pr = -sigma.trace() / 3.0;
+                    } else {
+                        *d = 0.0;
+                    }
+                });
+                self.scene.particles.stress = stress;
+                self.scene.particles.pressure = pressure;
+            }
+        }
+        self.drho = drho;
+    }
+
+    /// Stage 6's density update over `dt` (and, for water, the pressure).
+    pub(super) fn density_update(&mut self, dt: Real) {
+        let p = &mut self.scene.particles;
+        let (kind, drho, body, body_eos) = (&p.kind, &self.drho, &p.body, &self.body_eos);
+        let water = match self.medium {
+            Medium::Water(w) => Some(w),
+            Medium::Soil(_) => None,
+        };
+        par_zip2(&mut p.rho, &mut p.pressure, |i, rho, pr| {
+            if kind[i] == Kind::Wall {
+                return;
+            }
+            *rho += drho[i] * dt;
+            if let Some(w) = water {
+                *pr = match kind[i] {
+                    Kind::Body => body_eos[body[i] as usize].pressure(*rho),
+                    _ => w.eos.pressure(*rho),
+                };
+            }
+        });
+    }
+
+    /// Kick `v += a dt` (damped during the relaxation) and drift `x += v dt` of every medium
+    /// and body particle, in one loop. A particle that crosses a periodic face is wrapped back
+    /// into the domain by the next sort, not here: until then it stays next to the cell it is
+    /// listed in, which the scans' image shifts rely on.
+    pub(super) fn kick_drift(&mut self, dt: Real) {
+        let damping = if self.time < self.relaxation_time {
+            (-20.0 * dt / self.relaxation_time).exp()
+        } else {
+            1.0
+        };
+        let p = &mut self.scene.particles;
+        let (kind, acc) = (&p.kind, &self.acc);
+        par_zip2(&mut p.vel, &mut p.pos, |i, v, x| {
+            if kind[i] != Kind::Wall {
+                *v = (*v + acc[i] * dt) * damping;
+                *x += *v * dt;
+            }
+        });
+    }
+
+    /// Stage 4's pass: accelerations of every medium and body particle (`dt`: the step they
+    /// will be applied over, which bounds the Coulomb walls' friction).
+    pub(super) fn force_pass(&mut self, dt: Real) {
+        let mut acc = std::mem::take(&mut self.acc);
+        let mut pairs = std::mem::take(&mut self.pairs);
+        match self.medium {
+            Medium::Water(w) => {
+                if w.gradient_correction {
+                    let mut corr = std::mem::take(&mut self.correction);
+                    corr.resize(acc.len(), Mat3::identity());
+                    let (f, cells) = (self.fields(), self.water_lists());
+                    par_map(&mut corr, |i| {
+                        if f.kind[i] != Kind::Wall {
+                            correction_matrix(&f, cells, i)
+                        } else {
+                            Mat3::identity()
+                        }
+                    });
+                    self.correction = corr;
+                }
+                let (rho, kind, body, body_eos) = (
+                    &self.scene.particles.rho,
+                    &self.scene.particles.kind,
+                    &self.scene.particles.body,
+                    &self.body_eos,
+                );
+                let (pressure, mass) = (&self.scene.particles.pressure, &self.scene.particles.mass);
+                par_zip3(
+                    &mut self.sound,
+                    &mut self.p_rho2,
+                    &mut self.volume,
+                    |i, c, pr2, vol| {
+                        *c = match kind[i] {
+                            Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
+                            _ => w.eos.sound_speed(rho[i]),
+                        };
+                        *pr2 = pressure[i] / (rho[i] * rho[i]);
+                        *vol = mass[i] / rho[i];
+                    },
+                );
+                let (view, cells) = (self.water_view(w), self.water_lists());
+                par_zip2(&mut acc, &mut pairs, |i, a, n| {
+                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
+                        water_acceleration(&view, cells, i)
+                    } else {
+                        (Vec3::zeros(), 0)
+                    };
+                });
+            }
+            Medium::Soil(s) => {
+                if s.art_epsilon > 0.0 {
+                    let p = &self.scene.particles;
+                    self.art.resize(p.len(), Mat3::zeros());
+                    let (stress, rho, kind) = (&p.stress, &p.rho, &p.kind);
+                    par_map(&mut self.art, |i| {
+                        if kind[i] != Kind::Wall {
+                            artificial_stress(&stress[i], rho[i], s.art_epsilon)
+                        } else {
+                            Mat3::zeros()
+                        }
+                    });
+                }
+                let (view, cells) = (self.soil_view(s, dt), &self.cells);
+                par_zip2(&mut acc, &mut pairs, |i, a, n| {
+                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
+                        soil_acceleration(&view, cells, i)
+                    } else {
+                        (Vec3::zeros(), 0)
+                    };
+                });
+            }
+        }
+        self.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
+        self.amax = par_max(acc.len(), |i| acc[i].norm());
+        self.acc = acc;
+        self.pairs = pairs;
+    }
+}
