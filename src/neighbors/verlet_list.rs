@@ -76,11 +76,6 @@ impl VerletLists {
         }
     }
 
-    /// Skin (m).
-    pub fn skin(&self) -> Real {
-        self.skin
-    }
-
     /// Positions the lists were built from.
     pub fn origin(&self) -> &[Vec3] {
         &self.origin
@@ -149,15 +144,6 @@ impl VerletLists {
         }
         let (lo, hi) = par_bounds(pos.len(), |i| pos[i] - self.origin[i]);
         (hi - lo).norm_squared() > self.skin * self.skin
-    }
-
-    /// Listed candidates, summed over all particles (for the memory and cost figures).
-    pub fn len(&self) -> usize {
-        self.blocks.iter().map(|b| b.neighbours.len()).sum()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 
     #[inline(always)]
