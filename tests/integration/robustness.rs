@@ -102,7 +102,7 @@ fn resume_matches(name: &str, end: &str) {
 #[test]
 fn resumed_water_run_writes_the_same_bytes() {
     // 0.05 s: about 380 steps, over which the collapsing column rebuilds its Verlet lists
-    // about 17 times, so the run stops and resumes between two builds.
+    // about 11 times, so the run stops and resumes between two builds.
     resume_matches("dam-break", "0.05");
 }
 
