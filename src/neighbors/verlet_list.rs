@@ -2,7 +2,8 @@
 //! support `r` plus a skin `s`, found once by a scan of the cell list and reused for every pass
 //! of the following steps while no pair inside the support can be missing. A pass then visits
 //! about 84 listed candidates per particle (skin 0.15 support, 55 in the support) instead of the
-//! 310 of the cell stencil, and the cell scan is paid once per build.
+//! 210 of a cell stencil of half-support cells, and the build's cell scan (cells wider by half
+//! the skin, 310 candidates) is paid once per build.
 //!
 //! When to rebuild: a pair closer than `r` now but not listed was `r + s` apart or more at the
 //! build, so its displacements since differ by more than `s`: `|d_i - d_j| > s`. For any vector
@@ -155,7 +156,8 @@ impl VerletLists {
 }
 
 impl Neighbors for VerletLists {
-    /// The listed candidates of `i` inside the support, in the order of the building scan.
+    /// The listed candidates of `i` inside the support, in the list's order (grouped by
+    /// distance at the build, each group in the building scan's order).
     /// `pos` may have moved since the build (while `stale` is false), but not been wrapped
     /// across a periodic face (the solver wraps at the sort): `x_i - x_j` takes the image
     /// shift of the build, as the cell scan does.
