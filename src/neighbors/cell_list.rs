@@ -144,6 +144,16 @@ impl CellList {
         })
     }
 
+    /// Radius of the neighbours the scans find (m).
+    pub fn radius(&self) -> Real {
+        self.radius
+    }
+
+    /// Skin the cells were widened by (m); the reach of a Verlet list built from them.
+    pub fn skin(&self) -> Real {
+        self.skin
+    }
+
     pub fn dims(&self) -> [usize; 3] {
         self.dims
     }

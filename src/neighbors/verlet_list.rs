@@ -23,7 +23,7 @@
 //! Wall particles list only medium and body particles: the wall stage reads nothing else.
 
 use super::cell_list::image_shifts;
-use super::{CellList, Domain, Neighbors};
+use super::{CellList, Neighbors};
 use crate::math::{Real, Vec3};
 use crate::particles::Kind;
 use crate::solver::parallel::{par_bounds, par_each};
@@ -64,14 +64,15 @@ pub struct VerletLists {
 }
 
 impl VerletLists {
-    /// Empty lists for neighbours closer than `radius` with a skin of `skin` (m); `build`
-    /// fills them.
-    pub fn new(domain: Domain, radius: Real, skin: Real) -> Self {
+    /// Empty lists for the radius and skin of `cells` (the grid every `build` scans, so that
+    /// the candidates' reach and the rebuild test's skin are one number); `build` fills them.
+    pub fn new(cells: &CellList) -> Self {
+        let domain = &cells.domain;
         Self {
             periodic: domain.periodic.iter().any(|&p| p),
-            shifts: image_shifts(&domain),
-            radius,
-            skin,
+            shifts: image_shifts(domain),
+            radius: cells.radius(),
+            skin: cells.skin(),
             blocks: Vec::new(),
             origin: Vec::new(),
         }
@@ -82,7 +83,7 @@ impl VerletLists {
         &self.origin
     }
 
-    /// Rebuilds every list from `cells` (sorted by `pos`, built with this skin). Wall particles
+    /// Rebuilds every list from `cells` (the grid of `new`, sorted by `pos`). Wall particles
     /// without medium in their stencil (`medium_before`, see [`Neighbors::any_medium_near`])
     /// get empty lists without a scan. At most [`MAX_PARTICLES`] particles.
     pub fn build(&mut self, cells: &CellList, pos: &[Vec3], kind: &[Kind], medium_before: &[u32]) {

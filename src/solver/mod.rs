@@ -156,12 +156,9 @@ impl Solver {
                         crate::neighbors::verlet_list::MAX_PARTICLES
                     ));
                 }
-                let skin = SKIN * support;
-                let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
-                (
-                    cells,
-                    Some(VerletLists::new(scene.domain.clone(), support, skin)),
-                )
+                let cells = CellList::with_skin(scene.domain.clone(), support, SKIN * support)?;
+                let lists = VerletLists::new(&cells);
+                (cells, Some(lists))
             }
             Medium::Soil(_) => (CellList::new(scene.domain.clone(), support)?, None),
         };

@@ -30,7 +30,7 @@ fn built(domain: &Domain, seed: &[(f64, f64, f64)]) -> (Vec<Vec3>, CellList, Ver
     let mut cells = CellList::with_skin(domain.clone(), RADIUS, SKIN).unwrap();
     let sorted: Vec<Vec3> = cells.sort(&pos).iter().map(|&k| pos[k as usize]).collect();
     let kind = vec![Kind::Medium; sorted.len()];
-    let mut lists = VerletLists::new(domain.clone(), RADIUS, SKIN);
+    let mut lists = VerletLists::new(&cells);
     lists.build(&cells, &sorted, &kind, &[]);
     (sorted, cells, lists)
 }
