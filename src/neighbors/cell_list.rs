@@ -5,6 +5,7 @@
 //! `(5 r/2)³ = 15.6 r³` instead of `(3 r)³ = 27 r³` with cells of `r`: 1.7 times fewer
 //! candidates per particle for the same neighbours (the sphere of support is `4.2 r³`).
 
+use super::Located;
 use crate::math::{Real, Vec3};
 use std::mem::MaybeUninit;
 
@@ -214,8 +215,14 @@ impl CellList {
     /// (the image shift comes from the cells the particles are listed in). The five cells of a
     /// row along x are contiguous in memory, so each of the 25 rows is one range (unless it
     /// wraps around a periodic x axis).
+    /// `pos` may also be any records with a position (`Located`), as a pass packs them.
     #[inline(always)]
-    pub fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
+    pub fn for_each_neighbor<T: Located>(
+        &self,
+        i: usize,
+        pos: &[T],
+        mut f: impl FnMut(usize, Vec3, Real),
+    ) {
         let mut stencil = Stencil::new();
         self.ranges(i, &mut stencil);
         self.scan(i, pos, self.radius, stencil.as_slice(), &mut f);
@@ -312,22 +319,22 @@ impl CellList {
     // closure called from two instantiations. (Compacting the candidates into a buffer without
     // a branch first was tried: slower; so was cutting the stencil to the sphere.)
     #[inline(always)]
-    fn scan(
+    fn scan<T: Located>(
         &self,
         i: usize,
-        pos: &[Vec3],
+        pos: &[T],
         radius: Real,
         ranges: &[Range],
         f: &mut impl FnMut(usize, Vec3, Real),
     ) {
         let r2max = radius * radius;
-        let xi = pos[i];
+        let xi = pos[i].position();
         for r in ranges {
             let (s, e) = (r.start as usize, r.end as usize);
             for (k, xj) in pos[s..e].iter().enumerate() {
                 // `x_i - x_j` to the image of `j` nearest to `i` (the shift is zero off the
                 // periodic faces, and adding zero changes no bit of a difference).
-                let xij = (xi - xj) + r.shift;
+                let xij = (xi - xj.position()) + r.shift;
                 let r2 = xij.norm_squared();
                 let j = s + k;
                 if r2 < r2max && j != i {

@@ -23,7 +23,7 @@
 //! Wall particles list only medium and body particles: the wall stage reads nothing else.
 
 use super::cell_list::image_shifts;
-use super::{CellList, Neighbors};
+use super::{CellList, Located, Neighbors};
 use crate::math::{Real, Vec3};
 use crate::particles::Kind;
 use crate::solver::parallel::{par_bounds, par_each};
@@ -163,12 +163,17 @@ impl Neighbors for VerletLists {
     /// across a periodic face (the solver wraps at the sort): `x_i - x_j` takes the image
     /// shift of the build, as the cell scan does.
     #[inline(always)]
-    fn for_each_neighbor(&self, i: usize, pos: &[Vec3], mut f: impl FnMut(usize, Vec3, Real)) {
+    fn for_each_neighbor<T: Located>(
+        &self,
+        i: usize,
+        pos: &[T],
+        mut f: impl FnMut(usize, Vec3, Real),
+    ) {
         let r2max = self.radius * self.radius;
-        let xi = pos[i];
+        let xi = pos[i].position();
         for &e in self.list(i) {
             let j = (e & INDEX_MASK) as usize;
-            let mut xij = xi - pos[j];
+            let mut xij = xi - pos[j].position();
             if self.periodic {
                 xij += self.shifts[(e >> SHIFT_BITS) as usize];
             }

@@ -9,27 +9,70 @@
 //!   Commun. 180, 861-872, eq. (9), and `ρ0 ((1 + ρ0 g·(x_j - x_i)/B)^(1/γ) - 1)` (linearised
 //!   here) for Fourtakas, van Rijt, Rogers et al. (2019), Comput. Fluids 190, 346-361, eq. (10).
 //!   Wall neighbours take the Adami pressure and density of `walls_adami2012`.
+//!
+//! Each pass reads its neighbours from one packed record per particle ([`MomentumIn`],
+//! [`ContinuityIn`]), filled by the solver right before the pass: a neighbour is then one
+//! gather of one or two cache lines instead of one per field (seven fields in the force pass).
+//! The records hold the same numbers the fields do, so the sums keep their bits.
 
 use super::viscosity::monaghan_pi;
+use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::Neighbors;
-use crate::particles::Kind;
-use crate::physics::Fields;
+use crate::neighbors::{Located, Neighbors};
 use crate::scenario::build::WaterModel;
 use crate::scenario::schema::Diffusion;
 
-/// Read-only view of the particle fields a water pass reads.
-pub struct WaterView<'a> {
-    pub f: Fields<'a>,
+/// What the force pass reads of a particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MomentumIn {
+    pub pos: Vec3,
+    /// The velocity the viscosity sees: the particle's own, or a wall's Adami ghost velocity.
+    pub visc_vel: Vec3,
+    pub rho: Real,
+    pub mass: Real,
+    /// `p/ρ²`.
+    pub p_rho2: Real,
+    /// Sound speed (m/s) from the particle's equation of state.
+    pub sound: Real,
+    pub wall: bool,
+}
+
+/// What the continuity pass reads of a particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContinuityIn {
+    pub pos: Vec3,
+    pub vel: Vec3,
+    pub mass: Real,
+    pub rho: Real,
+    /// `m/ρ`, for the density diffusion.
+    pub volume: Real,
+    /// A medium particle (not a wall, not a body): the diffusion acts between these only.
+    pub medium: bool,
+}
+
+impl Located for MomentumIn {
+    #[inline(always)]
+    fn position(&self) -> Vec3 {
+        self.pos
+    }
+}
+
+impl Located for ContinuityIn {
+    #[inline(always)]
+    fn position(&self) -> Vec3 {
+        self.pos
+    }
+}
+
+/// What a water pass reads besides the particles' records.
+#[derive(Clone, Copy, Debug)]
+pub struct WaterPass<'a> {
+    pub kernel: Kernel,
+    pub gravity: Vec3,
     pub water: WaterModel,
-    /// Sound speed of each particle (m/s), computed once per step.
-    pub sound: &'a [Real],
-    pub pressure: &'a [Real],
-    /// `p/ρ²` of each particle, computed once per step.
-    pub p_rho2: &'a [Real],
-    /// `m/ρ` of each particle, computed once per step (the force pass's, read by the
-    /// continuity pass of the same step: the density has not changed in between).
-    pub volume: &'a [Real],
+    /// Walls enter the viscosity with their ghost velocity (no-slip walls); water's free-slip
+    /// walls stay out of it.
+    pub wall_ghosts: bool,
     /// Bonet & Lok correction matrix of each particle (empty: no correction).
     pub correction: &'a [Mat3],
 }
@@ -37,12 +80,21 @@ pub struct WaterView<'a> {
 /// Momentum (pressure and viscosity) and gravity for medium particle `i`; also returns the
 /// number of neighbours inside the support (for the interaction count).
 #[inline]
-pub fn water_acceleration(v: &WaterView, cells: &impl Neighbors, i: usize) -> (Vec3, u32) {
+pub fn water_acceleration(
+    v: &WaterPass,
+    rec: &[MomentumIn],
+    cells: &impl Neighbors,
+    i: usize,
+) -> (Vec3, u32) {
     let w = &v.water;
-    let h = v.f.kernel.h;
-    let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
-    let pi_term = v.p_rho2[i];
-    let ci = v.sound[i];
+    let h = v.kernel.h;
+    let MomentumIn {
+        visc_vel: vi,
+        rho: rhoi,
+        p_rho2: pi_term,
+        sound: ci,
+        ..
+    } = rec[i];
     let corrected = !v.correction.is_empty();
     let li = if corrected {
         v.correction[i]
@@ -51,12 +103,12 @@ pub fn water_acceleration(v: &WaterView, cells: &impl Neighbors, i: usize) -> (V
     };
     let mut acc = Vec3::zeros();
     let mut pairs = 0u32;
-    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
+    cells.for_each_neighbor(i, rec, |j, xij, r| {
         pairs += 1;
-        let rhoj = v.f.rho[j];
-        let mut coef = pi_term + v.p_rho2[j];
-        if v.f.kind[j] != Kind::Wall || v.f.wall_ghosts {
-            let vij = vi - v.f.visc_vel[j];
+        let rj = &rec[j];
+        let mut coef = pi_term + rj.p_rho2;
+        if !rj.wall || v.wall_ghosts {
+            let vij = vi - rj.visc_vel;
             coef += monaghan_pi(
                 w.alpha,
                 w.beta,
@@ -64,15 +116,15 @@ pub fn water_acceleration(v: &WaterView, cells: &impl Neighbors, i: usize) -> (V
                 &vij,
                 &xij,
                 r,
-                0.5 * (ci + v.sound[j]),
-                0.5 * (rhoi + rhoj),
+                0.5 * (ci + rj.sound),
+                0.5 * (rhoi + rj.rho),
             );
         }
-        let grad = v.f.kernel.grad(&xij, r);
+        let grad = v.kernel.grad(&xij, r);
         let grad = if corrected {
             // The pair's mean correction keeps the pair forces opposite (momentum conserved);
             // a wall neighbour, a mirror of the medium, takes the particle's own.
-            if v.f.kind[j] == Kind::Wall {
+            if rj.wall {
                 li * grad
             } else {
                 (li + v.correction[j]) * grad * 0.5
@@ -80,34 +132,40 @@ pub fn water_acceleration(v: &WaterView, cells: &impl Neighbors, i: usize) -> (V
         } else {
             grad
         };
-        acc -= grad * (v.f.mass[j] * coef);
+        acc -= grad * (rj.mass * coef);
     });
-    (acc + v.f.gravity, pairs)
+    (acc + v.gravity, pairs)
 }
 
 /// Continuity and density diffusion for medium particle `i`.
 #[inline]
-pub fn water_continuity(v: &WaterView, cells: &impl Neighbors, i: usize) -> Real {
+pub fn water_continuity(
+    v: &WaterPass,
+    rec: &[ContinuityIn],
+    cells: &impl Neighbors,
+    i: usize,
+) -> Real {
     let w = &v.water;
-    let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && v.f.kind[i] == Kind::Medium;
+    let (vi, rhoi) = (rec[i].vel, rec[i].rho);
+    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && rec[i].medium;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
     let mut drho = 0.0;
     let mut diff = 0.0;
-    cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
+    cells.for_each_neighbor(i, rec, |j, xij, r| {
+        let rj = &rec[j];
         // ∇_i W_ij = x_ij F(r), so x_ij·∇_i W_ij / r² = F(r).
-        let f = v.f.kernel.dw_dr_over_r(r);
-        drho += v.f.mass[j] * (vi - v.f.vel[j]).dot(&xij) * f;
-        if diffusion && v.f.kind[j] == Kind::Medium && r > 0.0 {
+        let f = v.kernel.dw_dr_over_r(r);
+        drho += rj.mass * (vi - rj.vel).dot(&xij) * f;
+        if diffusion && rj.medium && r > 0.0 {
             // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
             let hydro = if fourtakas {
-                -w.eos.rho0 * v.f.gravity.dot(&xij) * inv_c0_sq
+                -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq
             } else {
                 0.0
             };
-            diff += -2.0 * (v.f.rho[j] - rhoi - hydro) * f * v.volume[j];
+            diff += -2.0 * (rj.rho - rhoi - hydro) * f * rj.volume;
         }
     });
-    drho + w.delta * v.f.kernel.h * w.eos.c0 * diff
+    drho + w.delta * v.kernel.h * w.eos.c0 * diff
 }

@@ -9,7 +9,8 @@
 //! faded out: `L_i = I + w (M_i⁻¹ - I)` with `w` rising linearly from 0 at `det M_i = 0.4` to 1
 //! at `det M_i = 0.8` (a full support gives `det M ≈ 0.95-1`).
 
-use super::Fields;
+use super::fluid_rates::MomentumIn;
+use crate::kernels::Kernel;
 use crate::math::{Mat3, Real};
 use crate::neighbors::Neighbors;
 
@@ -19,11 +20,16 @@ const DET_FULL: Real = 0.8;
 
 /// The correction matrix `L_i` of particle `i` (walls and bodies included as neighbours).
 #[inline]
-pub fn correction_matrix(f: &Fields, cells: &impl Neighbors, i: usize) -> Mat3 {
+pub fn correction_matrix(
+    kernel: &Kernel,
+    rec: &[MomentumIn],
+    cells: &impl Neighbors,
+    i: usize,
+) -> Mat3 {
     let mut m = Mat3::zeros();
-    cells.for_each_neighbor(i, f.pos, |j, xij, r| {
+    cells.for_each_neighbor(i, rec, |j, xij, r| {
         // (x_j - x_i) ⊗ ∇_i W_ij = -x_ij ⊗ x_ij F(r).
-        let c = -f.mass[j] / f.rho[j] * f.kernel.dw_dr_over_r(r);
+        let c = -rec[j].mass / rec[j].rho * kernel.dw_dr_over_r(r);
         m += (xij * c) * xij.transpose();
     });
     let det = m.determinant();

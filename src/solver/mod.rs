@@ -31,6 +31,7 @@ pub mod timestep;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{CellList, Neighbors, VerletLists};
 use crate::particles::Kind;
+use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
 use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::Scene;
 use parallel::{par_for, par_max};
@@ -113,12 +114,10 @@ pub struct Solver {
     pairs: Vec<u32>,
     /// Velocity a neighbour shows the viscosity: its own, or a wall's Adami ghost velocity.
     visc_vel: Vec<Vec3>,
-    /// Sound speed of each particle (water scenes; empty for soil, whose wave speed is fixed).
-    sound: Vec<Real>,
-    /// `p/ρ²` of each particle (water scenes), computed once per step for the momentum pairs.
-    p_rho2: Vec<Real>,
-    /// Volume `m/ρ` of each particle (water scenes), for the density diffusion's pairs.
-    volume: Vec<Real>,
+    /// What the water passes read of each particle, packed by the solver before each pass
+    /// (`physics::fluid_rates`; empty for soil).
+    momentum_in: Vec<MomentumIn>,
+    continuity_in: Vec<ContinuityIn>,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -191,9 +190,8 @@ impl Solver {
             acc: vec![Vec3::zeros(); n],
             pairs: vec![0; n],
             visc_vel: vec![Vec3::zeros(); n],
-            sound: Vec::new(),
-            p_rho2: Vec::new(),
-            volume: Vec::new(),
+            momentum_in: Vec::new(),
+            continuity_in: Vec::new(),
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -208,9 +206,6 @@ impl Solver {
             scene,
         };
         if let Medium::Water(w) = medium {
-            s.sound = vec![0.0; n];
-            s.p_rho2 = vec![0.0; n];
-            s.volume = vec![0.0; n];
             s.body_eos = s
                 .scene
                 .bodies

@@ -7,7 +7,9 @@ use super::{Medium, Solver};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{Neighbors, VerletLists};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{water_acceleration, water_continuity, WaterView};
+use crate::physics::fluid_rates::{
+    water_acceleration, water_continuity, ContinuityIn, MomentumIn, WaterPass,
+};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
@@ -53,15 +55,12 @@ impl Solver {
             .expect("a water scene keeps Verlet lists")
     }
 
-    fn water_view(&self, w: WaterModel) -> WaterView<'_> {
-        let p = &self.scene.particles;
-        WaterView {
-            f: self.fields(),
+    fn water_pass(&self, w: WaterModel) -> WaterPass<'_> {
+        WaterPass {
+            kernel: self.scene.kernel,
+            gravity: self.scene.gravity,
             water: w,
-            sound: &self.sound,
-            pressure: &p.pressure,
-            p_rho2: &self.p_rho2,
-            volume: &self.volume,
+            wall_ghosts: self.scene.slip != Slip::FreeSlip,
             correction: &self.correction,
         }
     }
@@ -169,14 +168,27 @@ impl Solver {
         let mut drho = std::mem::take(&mut self.drho);
         match self.medium {
             Medium::Water(w) => {
-                let (view, cells) = (self.water_view(w), self.water_lists());
+                let mut rec = std::mem::take(&mut self.continuity_in);
+                rec.resize(drho.len(), ContinuityIn::default());
+                let p = &self.scene.particles;
+                let (kind, pos, vel, mass, rho) = (&p.kind, &p.pos, &p.vel, &p.mass, &p.rho);
+                par_map(&mut rec, |i| ContinuityIn {
+                    pos: pos[i],
+                    vel: vel[i],
+                    mass: mass[i],
+                    rho: rho[i],
+                    volume: mass[i] / rho[i],
+                    medium: kind[i] == Kind::Medium,
+                });
+                let (pass, cells, records) = (self.water_pass(w), self.water_lists(), &rec);
                 par_map(&mut drho, |i| {
-                    if view.f.kind[i] != Kind::Wall {
-                        water_continuity(&view, cells, i)
+                    if kind[i] != Kind::Wall {
+                        water_continuity(&pass, records, cells, i)
                     } else {
                         0.0
                     }
                 });
+                self.continuity_in = rec;
             }
             Medium::Soil(s) => {
                 // The stress and pressure are written here and read by no neighbour: take them
@@ -251,47 +263,46 @@ impl Solver {
         let mut pairs = std::mem::take(&mut self.pairs);
         match self.medium {
             Medium::Water(w) => {
+                let mut rec = std::mem::take(&mut self.momentum_in);
+                rec.resize(acc.len(), MomentumIn::default());
+                let p = &self.scene.particles;
+                let (kind, pos, rho, pressure, mass, body) =
+                    (&p.kind, &p.pos, &p.rho, &p.pressure, &p.mass, &p.body);
+                let (visc_vel, body_eos) = (&self.visc_vel, &self.body_eos);
+                par_map(&mut rec, |i| MomentumIn {
+                    pos: pos[i],
+                    visc_vel: visc_vel[i],
+                    rho: rho[i],
+                    mass: mass[i],
+                    p_rho2: pressure[i] / (rho[i] * rho[i]),
+                    sound: match kind[i] {
+                        Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
+                        _ => w.eos.sound_speed(rho[i]),
+                    },
+                    wall: kind[i] == Kind::Wall,
+                });
                 if w.gradient_correction {
                     let mut corr = std::mem::take(&mut self.correction);
                     corr.resize(acc.len(), Mat3::identity());
-                    let (f, cells) = (self.fields(), self.water_lists());
+                    let (kernel, cells, records) = (&self.scene.kernel, self.water_lists(), &rec);
                     par_map(&mut corr, |i| {
-                        if f.kind[i] != Kind::Wall {
-                            correction_matrix(&f, cells, i)
+                        if !records[i].wall {
+                            correction_matrix(kernel, records, cells, i)
                         } else {
                             Mat3::identity()
                         }
                     });
                     self.correction = corr;
                 }
-                let (rho, kind, body, body_eos) = (
-                    &self.scene.particles.rho,
-                    &self.scene.particles.kind,
-                    &self.scene.particles.body,
-                    &self.body_eos,
-                );
-                let (pressure, mass) = (&self.scene.particles.pressure, &self.scene.particles.mass);
-                par_zip3(
-                    &mut self.sound,
-                    &mut self.p_rho2,
-                    &mut self.volume,
-                    |i, c, pr2, vol| {
-                        *c = match kind[i] {
-                            Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
-                            _ => w.eos.sound_speed(rho[i]),
-                        };
-                        *pr2 = pressure[i] / (rho[i] * rho[i]);
-                        *vol = mass[i] / rho[i];
-                    },
-                );
-                let (view, cells) = (self.water_view(w), self.water_lists());
+                let (pass, cells, records) = (self.water_pass(w), self.water_lists(), &rec);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
-                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
-                        water_acceleration(&view, cells, i)
+                    (*a, *n) = if !records[i].wall {
+                        water_acceleration(&pass, records, cells, i)
                     } else {
                         (Vec3::zeros(), 0)
                     };
                 });
+                self.momentum_in = rec;
             }
             Medium::Soil(s) => {
                 if s.art_epsilon > 0.0 {

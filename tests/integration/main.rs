@@ -15,3 +15,4 @@ mod robustness;
 mod scenarios;
 mod soil;
 mod verlet;
+mod water_rates;
