@@ -4,7 +4,6 @@
 //! between the drift and the continuity pass: what the pass gathers of each neighbour must
 //! belong to that neighbour after the sort.
 use super::common::scenario_path;
-use sphpms::math::Vec3;
 use sphpms::neighbors::brute_force;
 use sphpms::particles::Kind;
 use sphpms::scenario::{self, Scene};
