@@ -1,6 +1,6 @@
-//! The `bench` command: the speed of a step on four scene types (3D water dam break, soil
-//! block, soil block with a standing rigid body, and a periodic box of water at rest, whose
-//! make-up does not change with its size) at several sizes, on 2 threads and on 1. Prints
+//! The `bench` command: the speed of a step on five scene types (3D water dam break, soil
+//! block, soil block with a standing rigid body, and periodic boxes of water and of soil,
+//! whose make-up does not change with their size) at several sizes, on 2 threads and on 1. Prints
 //! one table (particles, neighbours, particle-steps/s, in-support pair interactions/s of the
 //! force pass, bytes per particle from the peak resident set) and writes it as CSV.
 
@@ -19,6 +19,8 @@ pub enum SceneType {
     /// surface at any size, so its cost per particle-step shows how the step scales with the
     /// particle count alone (the tank scenes' share of cheap wall particles falls with size).
     WaterBox,
+    /// The same box filled with soil: the soil step's scaling with the particle count alone.
+    SoilBox,
 }
 
 impl SceneType {
@@ -33,14 +35,16 @@ impl SceneType {
             SceneType::Soil => "soil",
             SceneType::SoilWithBody => "soil-body",
             SceneType::WaterBox => "water-box",
+            SceneType::SoilBox => "soil-box",
         }
     }
 
-    pub const ALL: [SceneType; 4] = [
+    pub const ALL: [SceneType; 5] = [
         SceneType::Water,
         SceneType::Soil,
         SceneType::SoilWithBody,
         SceneType::WaterBox,
+        SceneType::SoilBox,
     ];
 
     pub fn name(self) -> &'static str {
@@ -49,6 +53,7 @@ impl SceneType {
             SceneType::Soil => "soil block",
             SceneType::SoilWithBody => "soil block + body",
             SceneType::WaterBox => "water box (periodic)",
+            SceneType::SoilBox => "soil box (periodic)",
         }
     }
 }
@@ -56,16 +61,12 @@ impl SceneType {
 /// A 3D scene: a 0.6 m cube of medium against the back wall of a 1.6 x 0.7 x 0.6 m tank,
 /// released at t = 0 (for soil, a sand at geostatic stress; with a standing body beside it).
 pub fn scene_text(kind: SceneType, spacing: f64) -> String {
-    if kind == SceneType::WaterBox {
-        return water_box_text(spacing);
+    if matches!(kind, SceneType::WaterBox | SceneType::SoilBox) {
+        return box_text(kind, spacing);
     }
     let material = match kind {
-        SceneType::Water => {
-            "model = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n"
-        }
-        _ => {
-            "model = \"soil\"\nname = \"m\"\ndensity = 1800.0\nyoung_modulus = 5.0e6\npoisson_ratio = 0.3\nfriction_angle = 30.0\ncohesion = 0.0\nviscosity_alpha = 0.1\n"
-        }
+        SceneType::Water => WATER,
+        _ => SOIL,
     };
     let start = if kind == SceneType::Water {
         "hydrostatic = true"
@@ -89,16 +90,25 @@ pub fn scene_text(kind: SceneType, spacing: f64) -> String {
     )
 }
 
-/// Side of the periodic water box (m).
+/// The bench's materials: water, and a sand (cohesionless in the tanks).
+const WATER: &str = "model = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n";
+const SOIL: &str = "model = \"soil\"\nname = \"m\"\ndensity = 1800.0\nyoung_modulus = 5.0e6\npoisson_ratio = 0.3\nfriction_angle = 30.0\ncohesion = 0.0\nviscosity_alpha = 0.1\n";
+
+/// Side of the periodic boxes (m).
 const BOX: f64 = 0.6;
 
-/// A `BOX`-wide cube of water at rest, periodic along x, y and z, without gravity; `spacing`
-/// should divide `BOX` so that the lattice closes across the periodic faces.
-fn water_box_text(spacing: f64) -> String {
+/// A `BOX`-wide cube of water (or soil) at rest, periodic along x, y and z, without gravity;
+/// `spacing` should divide `BOX` so that the lattice closes across the periodic faces.
+fn box_text(kind: SceneType, spacing: f64) -> String {
+    let material = if kind == SceneType::SoilBox {
+        SOIL
+    } else {
+        WATER
+    };
     format!(
         "name = \"bench\"\ndescription = \"bench\"\ngravity = [0.0, 0.0, 0.0]\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
          [domain]\nmin = [0.0, 0.0, 0.0]\nmax = [{BOX}, {BOX}, {BOX}]\nperiodic = [true, true, true]\n\
-         [[materials]]\nmodel = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n\
+         [[materials]]\n{material}\
          [[blocks]]\nname = \"box\"\nmaterial = \"m\"\nmin = [0.0, 0.0, 0.0]\nmax = [{BOX}, {BOX}, {BOX}]\n"
     )
 }
@@ -133,7 +143,9 @@ fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
         match (kind, *k) {
             (_, Kind::Wall) | (SceneType::Soil | SceneType::SoilWithBody, _) => {}
             (SceneType::Water, _) => v.x += u,
-            (SceneType::WaterBox, _) => v.x += 0.5 * u * (wavenumber * x.y).sin(),
+            (SceneType::WaterBox | SceneType::SoilBox, _) => {
+                v.x += 0.5 * u * (wavenumber * x.y).sin()
+            }
         }
     }
     s
@@ -142,9 +154,9 @@ fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
 /// Builds the scene of `kind` with about `target` particles (its water in motion, see
 /// [`flow_speed`]).
 pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
-    if kind == SceneType::WaterBox {
+    if matches!(kind, SceneType::WaterBox | SceneType::SoilBox) {
         let n = (target as f64).cbrt().round().max(6.0);
-        let (sc, _) = scenario::load_str(&water_box_text(BOX / n), "bench", &[])
+        let (sc, _) = scenario::load_str(&box_text(kind, BOX / n), "bench", &[])
             .map_err(|e| e.to_string())?;
         let cfl = sc.numerics.cfl;
         return Solver::new(Scene::build(&sc)?, cfl, None).map(|s| set_in_motion(kind, s));
