@@ -193,6 +193,31 @@ pub struct Row {
     pub bytes_per_particle: f64,
     /// Sorts (and Verlet-list builds) per measured step.
     pub builds_per_step: f64,
+    /// Runs this row was chosen from ([`best_of`]; 1 for a single measurement), and the
+    /// median of their particle-steps/s.
+    pub runs: usize,
+    pub median_particle_steps_per_s: f64,
+}
+
+/// The fastest of several runs of one measurement, with their count and median speed.
+pub fn best_of(runs: &[Row]) -> Row {
+    let mut speeds: Vec<f64> = runs.iter().map(|r| r.particle_steps_per_s).collect();
+    speeds.sort_by(f64::total_cmp);
+    let m = speeds.len() / 2;
+    let median = if speeds.len() % 2 == 1 {
+        speeds[m]
+    } else {
+        0.5 * (speeds[m - 1] + speeds[m])
+    };
+    let best = runs
+        .iter()
+        .max_by(|a, b| a.particle_steps_per_s.total_cmp(&b.particle_steps_per_s))
+        .expect("at least one run");
+    Row {
+        runs: runs.len(),
+        median_particle_steps_per_s: median,
+        ..best.clone()
+    }
 }
 
 /// Peak resident set of this process (bytes), from /proc (Linux; NaN elsewhere).
@@ -244,6 +269,8 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
             interactions_per_s: pairs / wall,
             bytes_per_particle: peak_rss() / n as f64,
             builds_per_step: (s.rebuilds - builds0) as f64 / steps as f64,
+            runs: 1,
+            median_particle_steps_per_s: n as f64 * steps as f64 / wall,
         })
     })
 }
@@ -251,11 +278,11 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
 /// The table as Markdown.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s | M pair interactions/s | bytes/particle | builds/step |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s (median) | M pair interactions/s | bytes/particle | builds/step |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} | {:.1} | {:.0} | {:.2} |\n",
+            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} ({:.3}) | {:.1} | {:.0} | {:.2} |\n",
             r.scene,
             r.threads,
             r.particles,
@@ -263,6 +290,7 @@ pub fn table(rows: &[Row]) -> String {
             r.neighbours,
             r.steps,
             r.particle_steps_per_s / 1e6,
+            r.median_particle_steps_per_s / 1e6,
             r.interactions_per_s / 1e6,
             r.bytes_per_particle,
             r.builds_per_step
@@ -272,11 +300,11 @@ pub fn table(rows: &[Row]) -> String {
 }
 
 /// The CSV header and one row.
-pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step";
+pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step,runs,median_particle_steps_per_s";
 
 pub fn csv_row(r: &Row) -> String {
     format!(
-        "{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{}",
         r.scene,
         r.threads,
         r.particles,
@@ -286,14 +314,16 @@ pub fn csv_row(r: &Row) -> String {
         r.particle_steps_per_s,
         r.interactions_per_s,
         r.bytes_per_particle,
-        r.builds_per_step
+        r.builds_per_step,
+        r.runs,
+        r.median_particle_steps_per_s
     )
 }
 
 /// Reads back a row written by [`csv_row`].
 pub fn parse_row(line: &str) -> Option<Row> {
     let c: Vec<&str> = line.trim().split(',').collect();
-    if c.len() != 10 {
+    if c.len() != 12 {
         return None;
     }
     let scene = SceneType::ALL
@@ -311,5 +341,7 @@ pub fn parse_row(line: &str) -> Option<Row> {
         interactions_per_s: c[7].parse().ok()?,
         bytes_per_particle: c[8].parse().ok()?,
         builds_per_step: c[9].parse().ok()?,
+        runs: c[10].parse().ok()?,
+        median_particle_steps_per_s: c[11].parse().ok()?,
     })
 }

@@ -45,8 +45,9 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
     },
-    /// Speed of a step: water dam break, soil, soil-with-body and periodic water-box scenes at several sizes, on the
-    /// --threads count (default 2) and on 1 thread; a table, also written to OUT/bench.csv.
+    /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes at several
+    /// sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
+    /// rounds, the fastest kept; a table, also written to OUT/bench.csv.
     Bench {
         /// Approximate particle counts of the scenes.
         #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
@@ -54,6 +55,10 @@ enum Command {
         /// Timed steps per scene (after 2 warm-up steps); fewer for the largest sizes (at least 10).
         #[arg(long, default_value_t = 20)]
         steps: u64,
+        /// Rounds over every measurement; a row keeps its fastest round (and shows the median):
+        /// on a shared machine, other loads only ever slow a run down.
+        #[arg(long, default_value_t = 3)]
+        rounds: usize,
         /// Output folder.
         #[arg(long, default_value = "reports/bench")]
         out: PathBuf,
@@ -143,9 +148,12 @@ fn main() -> ExitCode {
             run_scenario(&name, resume.or(out), &sets, quiet, resuming)
         }
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
-        Command::Bench { sizes, steps, out } => {
-            bench(&sizes, steps, cli.threads.unwrap_or(2), &out)
-        }
+        Command::Bench {
+            sizes,
+            steps,
+            rounds,
+            out,
+        } => bench(&sizes, steps, rounds, cli.threads.unwrap_or(2), &out),
         Command::Report {
             paper,
             rerun,
@@ -218,8 +226,18 @@ fn main() -> ExitCode {
     }
 }
 
-fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> ExitCode {
-    use sphpms::bench::{parse_row, SceneType};
+fn bench(
+    sizes: &[usize],
+    steps: u64,
+    rounds: usize,
+    threads: usize,
+    out: &std::path::Path,
+) -> ExitCode {
+    use sphpms::bench::{best_of, parse_row, SceneType};
+    if rounds == 0 {
+        sphpms::note!("error: option `--rounds`: 0 (at least one round is needed)");
+        return ExitCode::from(2);
+    }
     if let Err(e) = sphpms::io::ensure_writable(out, 0) {
         sphpms::note!("error: {e}");
         return ExitCode::from(2);
@@ -231,7 +249,8 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
             return ExitCode::from(2);
         }
     };
-    let mut rows = Vec::new();
+    // The measurements: scene, size, timed steps, threads.
+    let mut plan = Vec::new();
     for kind in SceneType::ALL {
         for &n in sizes {
             // Keep each measurement to a few seconds: fewer steps for large scenes, but at least
@@ -240,46 +259,52 @@ fn bench(sizes: &[usize], steps: u64, threads: usize, out: &std::path::Path) -> 
             let k = (steps as f64 * (200_000.0 / n as f64).min(1.0))
                 .ceil()
                 .max(10.0) as u64;
-            let mut counts = vec![threads];
+            plan.push((kind, n, k, threads));
             if threads > 1 && n == sizes[sizes.len() / 2] {
-                counts.push(1);
+                plan.push((kind, n, k, 1));
             }
-            for t in counts {
-                sphpms::note!(
-                    "{} at about {n} particles, {t} thread(s), {k} steps ...",
-                    kind.name()
-                );
-                // A fresh process per measurement: its peak resident set is the scene's.
-                let run = std::process::Command::new(&exe)
-                    .args([
-                        "bench-one",
-                        kind.id(),
-                        &n.to_string(),
-                        &k.to_string(),
-                        &t.to_string(),
-                    ])
-                    .output();
-                let row = run.ok().filter(|o| o.status.success()).and_then(|o| {
-                    parse_row(
-                        String::from_utf8_lossy(&o.stdout)
-                            .lines()
-                            .last()
-                            .unwrap_or(""),
-                    )
-                });
-                match row {
-                    Some(r) => rows.push(r),
-                    None => {
-                        sphpms::note!(
-                            "error: {} at {n} particles: the measurement failed",
-                            kind.name()
-                        );
-                        return ExitCode::from(3);
-                    }
+        }
+    }
+    // Rounds over the whole plan rather than repeats in a row, so that a busy minute of the
+    // machine slows one round of many measurements, not every round of one.
+    let mut runs = vec![Vec::new(); plan.len()];
+    for round in 1..=rounds {
+        for (m, &(kind, n, k, t)) in plan.iter().enumerate() {
+            sphpms::note!(
+                "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps ...",
+                kind.name()
+            );
+            // A fresh process per measurement: its peak resident set is the scene's.
+            let run = std::process::Command::new(&exe)
+                .args([
+                    "bench-one",
+                    kind.id(),
+                    &n.to_string(),
+                    &k.to_string(),
+                    &t.to_string(),
+                ])
+                .output();
+            let row = run.ok().filter(|o| o.status.success()).and_then(|o| {
+                parse_row(
+                    String::from_utf8_lossy(&o.stdout)
+                        .lines()
+                        .last()
+                        .unwrap_or(""),
+                )
+            });
+            match row {
+                Some(r) => runs[m].push(r),
+                None => {
+                    sphpms::note!(
+                        "error: {} at {n} particles: the measurement failed",
+                        kind.name()
+                    );
+                    return ExitCode::from(3);
                 }
             }
         }
     }
+    let rows: Vec<_> = runs.iter().map(|r| best_of(r)).collect();
     sphpms::say!("{}", sphpms::bench::table(&rows).trim_end());
     let csv = out.join("bench.csv");
     let text: Vec<String> = std::iter::once(sphpms::bench::CSV_HEADER.to_string())
