@@ -52,7 +52,7 @@ enum Command {
         /// Approximate particle counts of the scenes.
         #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
         sizes: Vec<usize>,
-        /// Timed steps per scene (after 2 warm-up steps); fewer for the largest sizes (at least 10).
+        /// Timed steps per measurement, at every size (after 2 warm-up steps; at least 10).
         #[arg(long, default_value_t = 20)]
         steps: u64,
         /// Rounds over every measurement; a row keeps its fastest round (and shows the median):
@@ -253,12 +253,10 @@ fn bench(
     let mut plan = Vec::new();
     for kind in SceneType::ALL {
         for &n in sizes {
-            // Keep each measurement to a few seconds: fewer steps for large scenes, but at least
-            // 10, so that a water scene's timed steps include a build of its Verlet lists
-            // (about every 7 steps in the bench's flows).
-            let k = (steps as f64 * (200_000.0 / n as f64).min(1.0))
-                .ceil()
-                .max(10.0) as u64;
+            // The same timed steps at every size (at least 10, so that a water scene's include
+            // a build of its Verlet lists, about every 7 steps in the bench's flows): with
+            // fewer at 1M, its rows had 0.10 builds per step against 0.15, and looked cheaper.
+            let k = steps.max(10);
             plan.push((kind, n, k, threads));
             if threads > 1 && n == sizes[sizes.len() / 2] {
                 plan.push((kind, n, k, 1));
