@@ -168,11 +168,10 @@ impl Solver {
         let mut drho = std::mem::take(&mut self.drho);
         match self.medium {
             Medium::Water(w) => {
-                let mut rec = std::mem::take(&mut self.continuity_in);
-                rec.resize(drho.len(), ContinuityIn::default());
                 let p = &self.scene.particles;
                 let (kind, pos, vel, mass, rho) = (&p.kind, &p.pos, &p.vel, &p.mass, &p.rho);
-                par_map(&mut rec, |i| ContinuityIn {
+                self.continuity_in.resize(p.len(), ContinuityIn::default());
+                par_map(&mut self.continuity_in, |i| ContinuityIn {
                     pos: pos[i],
                     vel: vel[i],
                     mass: mass[i],
@@ -180,7 +179,8 @@ impl Solver {
                     volume: mass[i] / rho[i],
                     medium: kind[i] == Kind::Medium,
                 });
-                let (pass, cells, records) = (self.water_pass(w), self.water_lists(), &rec);
+                let (pass, cells, records) =
+                    (self.water_pass(w), self.water_lists(), &self.continuity_in);
                 par_map(&mut drho, |i| {
                     if kind[i] != Kind::Wall {
                         water_continuity(&pass, records, cells, i)
@@ -188,7 +188,6 @@ impl Solver {
                         0.0
                     }
                 });
-                self.continuity_in = rec;
             }
             Medium::Soil(s) => {
                 // The stress and pressure are written here and read by no neighbour: take them
@@ -263,13 +262,12 @@ impl Solver {
         let mut pairs = std::mem::take(&mut self.pairs);
         match self.medium {
             Medium::Water(w) => {
-                let mut rec = std::mem::take(&mut self.momentum_in);
-                rec.resize(acc.len(), MomentumIn::default());
                 let p = &self.scene.particles;
                 let (kind, pos, rho, pressure, mass, body) =
                     (&p.kind, &p.pos, &p.rho, &p.pressure, &p.mass, &p.body);
                 let (visc_vel, body_eos) = (&self.visc_vel, &self.body_eos);
-                par_map(&mut rec, |i| MomentumIn {
+                self.momentum_in.resize(p.len(), MomentumIn::default());
+                par_map(&mut self.momentum_in, |i| MomentumIn {
                     pos: pos[i],
                     visc_vel: visc_vel[i],
                     rho: rho[i],
@@ -284,7 +282,8 @@ impl Solver {
                 if w.gradient_correction {
                     let mut corr = std::mem::take(&mut self.correction);
                     corr.resize(acc.len(), Mat3::identity());
-                    let (kernel, cells, records) = (&self.scene.kernel, self.water_lists(), &rec);
+                    let (kernel, cells, records) =
+                        (&self.scene.kernel, self.water_lists(), &self.momentum_in);
                     par_map(&mut corr, |i| {
                         if !records[i].wall {
                             correction_matrix(kernel, records, cells, i)
@@ -294,7 +293,8 @@ impl Solver {
                     });
                     self.correction = corr;
                 }
-                let (pass, cells, records) = (self.water_pass(w), self.water_lists(), &rec);
+                let (pass, cells, records) =
+                    (self.water_pass(w), self.water_lists(), &self.momentum_in);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if !records[i].wall {
                         water_acceleration(&pass, records, cells, i)
@@ -302,7 +302,6 @@ impl Solver {
                         (Vec3::zeros(), 0)
                     };
                 });
-                self.momentum_in = rec;
             }
             Medium::Soil(s) => {
                 if s.art_epsilon > 0.0 {
