@@ -209,7 +209,14 @@ fn main() -> ExitCode {
             threads,
         } => {
             let Some(kind) = sphpms::bench::SceneType::by_name(&scene) else {
-                sphpms::note!("error: unknown bench scene `{scene}`");
+                let known: Vec<&str> = sphpms::bench::SceneType::ALL
+                    .iter()
+                    .map(|k| k.id())
+                    .collect();
+                sphpms::note!(
+                    "error: unknown bench scene `{scene}` (one of: {})",
+                    known.join(", ")
+                );
                 return ExitCode::from(2);
             };
             match sphpms::bench::measure(kind, size, steps, threads) {
