@@ -115,7 +115,7 @@ impl CellList {
             let n = ((len[a] / (0.5 * reach)).floor() as usize).max(1);
             if domain.periodic[a] && n < 2 * REACH + 1 {
                 return Err(format!(
-                    "key `domain.max`: periodic axis {a} is {} m long, must be at least 2.5 kernel supports (plus the Verlet skin, for water) ({:.6} m)",
+                    "key `domain.max`: periodic axis {a} is {} m long, must be at least 2.5 kernel supports ({:.6} m)",
                     len[a],
                     2.5 * reach
                 ));

@@ -45,6 +45,22 @@ pub use timestep::BlowUp;
 /// 20k, 40 steps); 0.2 was no faster than 0.15.
 const SKIN: Real = 0.15;
 
+/// The Verlet skin of a water scene: [`SKIN`] of the support, narrowed so that every periodic
+/// axis still holds the 5 cells of `(support + skin) / 2` that a scan across it needs (a slab
+/// 8 spacings thick at `h = 1.5 Δd` is 2.67 supports: skin 0.067 support there, lists rebuilt
+/// more often, results the same). An axis shorter than 2.5 supports gets no skin, and the cell
+/// list refuses it.
+fn list_skin(domain: &crate::neighbors::Domain, support: Real) -> Real {
+    let len = domain.length();
+    (0..3)
+        .filter(|&a| domain.periodic[a])
+        // 5 cells of `reach / 2` fit in `len / 2.5`; a hair less, so that the cell count,
+        // `floor(len / (reach / 2))`, does not round down to 4.
+        .map(|a| len[a] / 2.5 * (1.0 - 1e-9) - support)
+        .fold(SKIN * support, Real::min)
+        .max(0.0)
+}
+
 /// A stage of the step that the benchmarks time on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -155,7 +171,8 @@ impl Solver {
                         crate::neighbors::verlet_list::MAX_PARTICLES
                     ));
                 }
-                let cells = CellList::with_skin(scene.domain.clone(), support, SKIN * support)?;
+                let skin = list_skin(&scene.domain, support);
+                let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
                 let lists = VerletLists::new(&cells);
                 (cells, Some(lists))
             }

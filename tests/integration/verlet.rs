@@ -145,3 +145,38 @@ fn wall_particles_list_only_the_medium() {
         assert_eq!(listed(&lists, &sorted, i), expected, "particle {i}");
     }
 }
+
+/// A water slab thinner than the lists' cells allow with the full skin (8 spacings at
+/// h = 1.5 Δd: 2.67 supports across the periodic z) runs with a narrowed skin, and its
+/// neighbours stay the brute-force ones while the dam breaks (checked every 5 steps).
+#[test]
+fn a_thin_periodic_water_slab_narrows_the_skin_and_finds_every_pair() {
+    use super::common::scenario_path;
+    use sphpms::scenario::{self, Scene};
+    use sphpms::solver::Solver;
+    let sets = ["numerics.h_factor=1.5".to_string()];
+    let sc = scenario::load(&scenario_path("dam-break"), &sets)
+        .unwrap()
+        .scenario;
+    let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+    let builds = s.rebuilds;
+    for step in 0..60 {
+        s.step(1.0).unwrap();
+        if step % 5 != 4 {
+            continue;
+        }
+        let p = &s.scene.particles;
+        let support = s.scene.kernel.support();
+        for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Medium) {
+            let mut found = Vec::new();
+            s.for_each_neighbor(i, |j, _, _| found.push(j));
+            found.sort();
+            assert_eq!(
+                found,
+                brute_force::neighbors(&s.scene.domain, &p.pos, i, support),
+                "particle {i} after step {step}"
+            );
+        }
+    }
+    assert!(s.rebuilds > builds, "the lists were never rebuilt");
+}
