@@ -19,6 +19,11 @@ impl CubicSpline {
         }
     }
 
+    /// `(α, 1/h)`.
+    pub fn constants(&self) -> (Real, Real) {
+        (self.alpha, self.inv_h)
+    }
+
     /// Kernel value `W(r)` (1/m³).
     #[inline]
     pub fn w(&self, r: Real) -> Real {

@@ -41,6 +41,14 @@ impl Kernel {
         Self { h, shape }
     }
 
+    /// The cubic spline's `(α, 1/h)`, if this is the cubic spline (for the SIMD passes).
+    pub fn cubic(&self) -> Option<(Real, Real)> {
+        match &self.shape {
+            Shape::CubicSpline(k) => Some(k.constants()),
+            Shape::WendlandC2(_) => None,
+        }
+    }
+
     /// Support radius `2h` (m).
     pub fn support(&self) -> Real {
         2.0 * self.h

@@ -30,8 +30,8 @@ use crate::solver::parallel::{par_bounds, par_each};
 
 /// Most particles the lists can index: the top bits of an entry hold its image-shift code.
 pub const MAX_PARTICLES: usize = 1 << SHIFT_BITS;
-const SHIFT_BITS: u32 = 27;
-const INDEX_MASK: u32 = (1 << SHIFT_BITS) - 1;
+pub const SHIFT_BITS: u32 = 27;
+pub const INDEX_MASK: u32 = (1 << SHIFT_BITS) - 1;
 
 /// Particles per block of lists. Blocks are built in parallel, each into its own buffers,
 /// so a build scans the cells once and copies nothing.
@@ -148,8 +148,19 @@ impl VerletLists {
         (hi - lo).norm_squared() > self.skin * self.skin
     }
 
+    /// The image shifts by code, if any axis is periodic.
+    pub fn shifts(&self) -> Option<&[Vec3; 27]> {
+        self.periodic.then_some(&self.shifts)
+    }
+
+    /// Squared radius of the support.
+    pub fn radius2(&self) -> Real {
+        self.radius * self.radius
+    }
+
+    /// The raw entries of `i`'s list (index in the low bits, image code in the top ones).
     #[inline(always)]
-    fn list(&self, i: usize) -> &[u32] {
+    pub fn list(&self, i: usize) -> &[u32] {
         let block = &self.blocks[i / BLOCK];
         let k = i % BLOCK;
         &block.neighbours[block.start[k] as usize..block.start[k + 1] as usize]

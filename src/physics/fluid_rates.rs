@@ -39,6 +39,7 @@ pub struct MomentumIn {
 
 /// What the continuity pass reads of a particle.
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 pub struct ContinuityIn {
     pub pos: Vec3,
     pub vel: Vec3,
@@ -46,8 +47,9 @@ pub struct ContinuityIn {
     pub rho: Real,
     /// `m/ρ`, for the density diffusion.
     pub volume: Real,
-    /// A medium particle (not a wall, not a body): the diffusion acts between these only.
-    pub medium: bool,
+    /// 1 for a medium particle (not a wall, not a body), 0 otherwise: the diffusion acts
+    /// between medium particles only.
+    pub medium: Real,
 }
 
 impl Located for MomentumIn {
@@ -147,7 +149,7 @@ pub fn water_continuity(
 ) -> Real {
     let w = &v.water;
     let (vi, rhoi) = (rec[i].vel, rec[i].rho);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && rec[i].medium;
+    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && rec[i].medium > 0.0;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
     let mut drho = 0.0;
@@ -157,7 +159,7 @@ pub fn water_continuity(
         // ∇_i W_ij = x_ij F(r), so x_ij·∇_i W_ij / r² = F(r).
         let f = v.kernel.dw_dr_over_r(r);
         drho += rj.mass * (vi - rj.vel).dot(&xij) * f;
-        if diffusion && rj.medium && r > 0.0 {
+        if diffusion && rj.medium > 0.0 && r > 0.0 {
             // ρ_j^H - ρ_i^H of a hydrostatic column: p_j^H - p_i^H = -ρ0 g·(x_i - x_j), dρ = dp/c0².
             let hydro = if fourtakas {
                 -w.eos.rho0 * v.gravity.dot(&xij) * inv_c0_sq

@@ -2,6 +2,8 @@
 //! runner decides the parallel loops and calls these for particle `i`.
 pub mod eos;
 pub mod fluid_rates;
+#[cfg(target_arch = "x86_64")]
+pub mod fluid_rates_avx2;
 pub mod gradient_correction_bonet_lok1999;
 pub mod soil;
 pub mod viscosity;

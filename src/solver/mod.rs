@@ -61,6 +61,18 @@ fn list_skin(domain: &crate::neighbors::Domain, support: Real) -> Real {
         .max(0.0)
 }
 
+/// Whether this CPU runs the AVX2 passes.
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// A stage of the step that the benchmarks time on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -134,6 +146,9 @@ pub struct Solver {
     /// (`physics::fluid_rates`; empty for soil).
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
+    /// Whether the continuity pass runs four neighbours at a time (`physics::fluid_rates_avx2`):
+    /// a water scene with the cubic spline on a CPU with AVX2.
+    avx2: bool,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -209,6 +224,7 @@ impl Solver {
             visc_vel: vec![Vec3::zeros(); n],
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
+            avx2: false,
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -223,6 +239,7 @@ impl Solver {
             scene,
         };
         if let Medium::Water(w) = medium {
+            s.avx2 = avx2_available() && s.scene.kernel.cubic().is_some();
             s.body_eos = s
                 .scene
                 .bodies
@@ -321,6 +338,11 @@ impl Solver {
             self.slot = self.scene.particles.slots_by_id();
         }
         Ok(())
+    }
+
+    /// The Verlet lists of a water scene (`None` for soil).
+    pub fn lists(&self) -> Option<&VerletLists> {
+        self.lists.as_ref()
     }
 
     /// The cell list of the last sort. Its scans are exact for the positions of that sort;

@@ -177,15 +177,27 @@ impl Solver {
                     mass: mass[i],
                     rho: rho[i],
                     volume: mass[i] / rho[i],
-                    medium: kind[i] == Kind::Medium,
+                    medium: (kind[i] == Kind::Medium) as u8 as Real,
                 });
                 let (pass, cells, records) =
                     (self.water_pass(w), self.water_lists(), &self.continuity_in);
+                let simd = self.avx2;
                 par_map(&mut drho, |i| {
-                    if kind[i] != Kind::Wall {
-                        water_continuity(&pass, records, cells, i)
-                    } else {
+                    if kind[i] == Kind::Wall {
                         0.0
+                    } else if simd {
+                        #[cfg(target_arch = "x86_64")]
+                        // SAFETY: `avx2` is set only when the CPU has AVX2 (`Solver::new`); the
+                        // records cover every particle, so every listed index.
+                        unsafe {
+                            crate::physics::fluid_rates_avx2::water_continuity(
+                                &pass, records, cells, i,
+                            )
+                        }
+                        #[cfg(not(target_arch = "x86_64"))]
+                        unreachable!()
+                    } else {
+                        water_continuity(&pass, records, cells, i)
                     }
                 });
             }

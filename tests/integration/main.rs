@@ -13,6 +13,7 @@ mod plots;
 mod rigid;
 mod robustness;
 mod scenarios;
+mod simd;
 mod soil;
 mod verlet;
 mod water_rates;
