@@ -22,8 +22,10 @@ use crate::neighbors::{Located, Neighbors};
 use crate::scenario::build::WaterModel;
 use crate::scenario::schema::Diffusion;
 
-/// What the force pass reads of a particle.
+/// What the force pass reads of a particle (`repr(C)`: the AVX2 pass gathers its fields by
+/// offset).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 pub struct MomentumIn {
     pub pos: Vec3,
     /// The velocity the viscosity sees: the particle's own, or a wall's Adami ghost velocity.
@@ -34,7 +36,8 @@ pub struct MomentumIn {
     pub p_rho2: Real,
     /// Sound speed (m/s) from the particle's equation of state.
     pub sound: Real,
-    pub wall: bool,
+    /// 1 for a wall particle, 0 otherwise (a number, so that the AVX2 pass can gather it).
+    pub wall: Real,
 }
 
 /// What the continuity pass reads of a particle.
@@ -109,7 +112,7 @@ pub fn water_acceleration(
         pairs += 1;
         let rj = &rec[j];
         let mut coef = pi_term + rj.p_rho2;
-        if !rj.wall || v.wall_ghosts {
+        if rj.wall == 0.0 || v.wall_ghosts {
             let vij = vi - rj.visc_vel;
             coef += monaghan_pi(
                 w.alpha,
@@ -126,7 +129,7 @@ pub fn water_acceleration(
         let grad = if corrected {
             // The pair's mean correction keeps the pair forces opposite (momentum conserved);
             // a wall neighbour, a mirror of the medium, takes the particle's own.
-            if rj.wall {
+            if rj.wall > 0.0 {
                 li * grad
             } else {
                 (li + v.correction[j]) * grad * 0.5

@@ -1,19 +1,177 @@
-//! The water continuity pass ([`super::fluid_rates::water_continuity`]) four neighbours at a
-//! time with AVX2: the neighbours' fields are gathered from the packed records
-//! (`_mm256_i32gather_pd`), the support, the cubic spline's pieces and the diffusion's pairs are
-//! masks instead of branches, and each particle's sums run in four lanes added at the end. The
-//! same equations as the scalar pass, summed in another order: equal to round-off (the test
-//! `simd` compares them particle by particle). The solver uses it when the CPU has AVX2 and the
-//! kernel is the cubic spline (`Solver::new`), on every thread alike, so results stay the same
-//! on any number of threads (but differ by round-off from a machine without AVX2).
+//! The water passes ([`super::fluid_rates::water_continuity`] and
+//! [`super::fluid_rates::water_acceleration`]) four neighbours at a time with AVX2: the
+//! neighbours' fields are gathered from the packed records (`_mm256_i32gather_pd`), the support,
+//! the cubic spline's pieces, Monaghan's approaching pairs and the diffusion's pairs are masks
+//! instead of branches, and each particle's sums run in four lanes added at the end. The same
+//! equations as the scalar passes, summed in another order: equal to round-off (the test `simd`
+//! compares them particle by particle). The solver uses them when the CPU has AVX2 and the
+//! kernel is the cubic spline (`Solver::new`; the force pass only without the gradient
+//! correction), on every thread alike, so results stay the same on any number of threads (but
+//! differ by round-off from a machine without AVX2).
 //!
 //! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
-//! take one vector instruction where the scalar pass takes four. Alternating runs of the 200k
-//! dam break (`benches/alternate.sh`): the whole step 1.10 times faster at best.
+//! take one vector instruction where the scalar passes take four (README, Performance).
 
-use super::fluid_rates::{ContinuityIn, WaterPass};
-use crate::math::Real;
+use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
+use crate::math::{Real, Vec3};
+use crate::neighbors::verlet_list::{INDEX_MASK, SHIFT_BITS};
+use crate::neighbors::VerletLists;
 use crate::scenario::schema::Diffusion;
+use std::arch::x86_64::*;
+
+/// What both passes compute of four listed neighbours of particle `i`.
+struct Quad {
+    /// Offsets (in `f64`) of their records.
+    off: __m128i,
+    /// `x_ij` (to the image of the lists' build).
+    dx: __m256d,
+    dy: __m256d,
+    dz: __m256d,
+    /// All ones in the lanes of neighbours inside the support.
+    inside: __m256d,
+    /// How many lanes are inside.
+    count: u32,
+    r: __m256d,
+    /// The cubic spline's `F = (dW/dr) / r`.
+    f: __m256d,
+}
+
+/// The constants of a pass over particle `i`'s list.
+struct Reach {
+    xi: __m256d,
+    yi: __m256d,
+    zi: __m256d,
+    r2max: __m256d,
+    inv_h: __m256d,
+    alpha: __m256d,
+    ih2: __m256d,
+    /// The periodic image shifts by code (81 `f64`), if any axis is periodic.
+    shifts: Option<*const f64>,
+}
+
+impl Reach {
+    #[target_feature(enable = "avx2")]
+    fn new(v: &WaterPass, lists: &VerletLists, xi: &Vec3) -> Self {
+        let (alpha, inv_h) = v
+            .kernel
+            .cubic()
+            .expect("the AVX2 passes are for the cubic spline");
+        Self {
+            xi: _mm256_set1_pd(xi.x),
+            yi: _mm256_set1_pd(xi.y),
+            zi: _mm256_set1_pd(xi.z),
+            r2max: _mm256_set1_pd(lists.radius2()),
+            inv_h: _mm256_set1_pd(inv_h),
+            alpha: _mm256_set1_pd(alpha),
+            ih2: _mm256_set1_pd(inv_h * inv_h),
+            shifts: lists.shifts().map(|s| s.as_ptr() as *const f64),
+        }
+    }
+}
+
+/// The four list entries `e` (the first `n` real, the others padding), as a [`Quad`] over the
+/// records at `base` of `stride` `f64` each; `None` if none is inside the support.
+///
+/// # Safety
+/// The entries index records of `base`, at offsets that fit an `i32`.
+#[target_feature(enable = "avx2")]
+unsafe fn quad(c: &Reach, base: *const f64, stride: i32, e: &[u32; 4], n: usize) -> Option<Quad> {
+    let idx = _mm_set_epi32(
+        (e[3] & INDEX_MASK) as i32,
+        (e[2] & INDEX_MASK) as i32,
+        (e[1] & INDEX_MASK) as i32,
+        (e[0] & INDEX_MASK) as i32,
+    );
+    let off = _mm_mullo_epi32(idx, _mm_set1_epi32(stride));
+    let (mut dx, mut dy, mut dz) = unsafe {
+        (
+            _mm256_sub_pd(c.xi, _mm256_i32gather_pd::<8>(base, off)),
+            _mm256_sub_pd(c.yi, _mm256_i32gather_pd::<8>(base.add(1), off)),
+            _mm256_sub_pd(c.zi, _mm256_i32gather_pd::<8>(base.add(2), off)),
+        )
+    };
+    if let Some(sh) = c.shifts {
+        let code = _mm_set_epi32(
+            (e[3] >> SHIFT_BITS) as i32,
+            (e[2] >> SHIFT_BITS) as i32,
+            (e[1] >> SHIFT_BITS) as i32,
+            (e[0] >> SHIFT_BITS) as i32,
+        );
+        let so = _mm_mullo_epi32(code, _mm_set1_epi32(3));
+        unsafe {
+            dx = _mm256_add_pd(dx, _mm256_i32gather_pd::<8>(sh, so));
+            dy = _mm256_add_pd(dy, _mm256_i32gather_pd::<8>(sh.add(1), so));
+            dz = _mm256_add_pd(dz, _mm256_i32gather_pd::<8>(sh.add(2), so));
+        }
+    }
+    let r2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+        _mm256_mul_pd(dz, dz),
+    );
+    let valid = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
+        _mm256_set1_epi64x(n as i64),
+        _mm256_set_epi64x(3, 2, 1, 0),
+    ));
+    let inside = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(r2, c.r2max), valid);
+    let bits = _mm256_movemask_pd(inside);
+    if bits == 0 {
+        return None;
+    }
+    // The cubic spline's F, as `CubicSpline::dw_dr_over_r` computes it, both pieces selected.
+    let r = _mm256_sqrt_pd(r2);
+    let s = _mm256_mul_pd(r, c.inv_h);
+    let inner = _mm256_mul_pd(
+        _mm256_mul_pd(
+            c.alpha,
+            _mm256_add_pd(_mm256_set1_pd(-3.0), _mm256_mul_pd(_mm256_set1_pd(2.25), s)),
+        ),
+        c.ih2,
+    );
+    let t = _mm256_sub_pd(_mm256_set1_pd(2.0), s);
+    let outer = _mm256_div_pd(
+        _mm256_mul_pd(
+            _mm256_mul_pd(
+                _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(-0.75), c.alpha), t),
+                t,
+            ),
+            c.ih2,
+        ),
+        s,
+    );
+    let f = _mm256_blendv_pd(
+        _mm256_and_pd(outer, _mm256_cmp_pd::<_CMP_LT_OQ>(s, _mm256_set1_pd(2.0))),
+        inner,
+        _mm256_cmp_pd::<_CMP_LT_OQ>(s, _mm256_set1_pd(1.0)),
+    );
+    Some(Quad {
+        off,
+        dx,
+        dy,
+        dz,
+        inside,
+        count: bits.count_ones(),
+        r,
+        f,
+    })
+}
+
+/// The four entries of list chunk `chunk` of particle `i`, padded with `i` itself (masked out
+/// as not valid by [`quad`]).
+#[inline]
+fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
+    let mut e = [i as u32; 4];
+    e[..chunk.len()].copy_from_slice(chunk);
+    e
+}
+
+/// The four lanes' sum.
+#[target_feature(enable = "avx2")]
+fn sum(v: __m256d) -> Real {
+    let mut a = [0.0; 4];
+    // SAFETY: `a` holds four f64.
+    unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+    (a[0] + a[1]) + (a[2] + a[3])
+}
 
 /// [`super::fluid_rates::water_continuity`] of particle `i` over Verlet lists, four neighbours
 /// at a time (module doc).
@@ -23,149 +181,163 @@ use crate::scenario::schema::Diffusion;
 /// the lists name (the gathers read `rec` through a raw pointer, at offsets that fit an `i32`:
 /// `ContinuityIn` is 10 `f64` in a fixed order, `repr(C)`, and the lists index at most 2^27
 /// particles).
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub unsafe fn water_continuity(
     v: &WaterPass,
     rec: &[ContinuityIn],
-    lists: &crate::neighbors::VerletLists,
+    lists: &VerletLists,
     i: usize,
 ) -> Real {
-    use crate::neighbors::verlet_list::{INDEX_MASK, SHIFT_BITS};
-    use std::arch::x86_64::*;
     const STRIDE: i32 = (std::mem::size_of::<ContinuityIn>() / 8) as i32;
     let w = &v.water;
-    let k = v
-        .kernel
-        .cubic()
-        .expect("the AVX2 continuity pass is for the cubic spline");
-    let (alpha, inv_h) = k;
-    let ih2 = inv_h * inv_h;
     let ri = &rec[i];
+    let c = Reach::new(v, lists, &ri.pos);
     let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && ri.medium > 0.0;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
-    let inv_c0_sq = 1.0 / (w.eos.c0 * w.eos.c0);
     let base = rec.as_ptr() as *const f64;
-    let shifts = lists.shifts().map(|s| s.as_ptr() as *const f64);
-    let set = |x: Real| _mm256_set1_pd(x);
-    let (xi, yi, zi) = (set(ri.pos.x), set(ri.pos.y), set(ri.pos.z));
-    let (uxi, uyi, uzi) = (set(ri.vel.x), set(ri.vel.y), set(ri.vel.z));
-    let rhoi = set(ri.rho);
-    let r2max = set(lists.radius2());
-    let (vinv_h, valpha, vih2) = (set(inv_h), set(alpha), set(ih2));
-    let (one, two, zero) = (set(1.0), set(2.0), _mm256_setzero_pd());
-    let (c3, c225, c075, cm2) = (set(-3.0), set(2.25), set(-0.75), set(-2.0));
-    let (gx, gy, gz) = (set(v.gravity.x), set(v.gravity.y), set(v.gravity.z));
-    let hydro_k = set(-w.eos.rho0);
-    let vinv_c0 = set(inv_c0_sq);
-    let diff_on = if diffusion {
-        _mm256_castsi256_pd(_mm256_set1_epi64x(-1))
-    } else {
-        zero
-    };
+    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
+    let (uxi, uyi, uzi) = (
+        _mm256_set1_pd(ri.vel.x),
+        _mm256_set1_pd(ri.vel.y),
+        _mm256_set1_pd(ri.vel.z),
+    );
+    let rhoi = _mm256_set1_pd(ri.rho);
+    let zero = _mm256_setzero_pd();
+    let (gx, gy, gz) = (
+        _mm256_set1_pd(v.gravity.x),
+        _mm256_set1_pd(v.gravity.y),
+        _mm256_set1_pd(v.gravity.z),
+    );
+    let (hydro_k, inv_c0_sq) = (
+        _mm256_set1_pd(-w.eos.rho0),
+        _mm256_set1_pd(1.0 / (w.eos.c0 * w.eos.c0)),
+    );
     let mut acc = zero;
     let mut accd = zero;
-    let list = lists.list(i);
-    let mut e = [0u32; 4];
-    for chunk in list.chunks(4) {
-        let n = chunk.len();
-        // A short last chunk is padded with `i` itself, masked out below.
-        for k in 0..4 {
-            e[k] = if k < n { chunk[k] } else { i as u32 };
-        }
-        let idx = _mm_set_epi32(
-            (e[3] & INDEX_MASK) as i32,
-            (e[2] & INDEX_MASK) as i32,
-            (e[1] & INDEX_MASK) as i32,
-            (e[0] & INDEX_MASK) as i32,
-        );
-        let off = _mm_mullo_epi32(idx, _mm_set1_epi32(STRIDE));
-        let g = |field: usize| _mm256_i32gather_pd::<8>(base.add(field), off);
-        let mut dx = _mm256_sub_pd(xi, g(0));
-        let mut dy = _mm256_sub_pd(yi, g(1));
-        let mut dz = _mm256_sub_pd(zi, g(2));
-        if let Some(sh) = shifts {
-            let code = _mm_set_epi32(
-                (e[3] >> SHIFT_BITS) as i32,
-                (e[2] >> SHIFT_BITS) as i32,
-                (e[1] >> SHIFT_BITS) as i32,
-                (e[0] >> SHIFT_BITS) as i32,
-            );
-            let so = _mm_mullo_epi32(code, _mm_set1_epi32(3));
-            dx = _mm256_add_pd(dx, _mm256_i32gather_pd::<8>(sh, so));
-            dy = _mm256_add_pd(dy, _mm256_i32gather_pd::<8>(sh.add(1), so));
-            dz = _mm256_add_pd(dz, _mm256_i32gather_pd::<8>(sh.add(2), so));
-        }
-        let r2 = _mm256_add_pd(
-            _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-            _mm256_mul_pd(dz, dz),
-        );
-        let valid = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
-            _mm256_set1_epi64x(n as i64),
-            _mm256_set_epi64x(3, 2, 1, 0),
-        ));
-        let inside = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(r2, r2max), valid);
-        if _mm256_movemask_pd(inside) == 0 {
+    for chunk in lists.list(i).chunks(4) {
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
             continue;
-        }
-        let r = _mm256_sqrt_pd(r2);
-        let s = _mm256_mul_pd(r, vinv_h);
-        let inner = _mm256_mul_pd(
-            _mm256_mul_pd(valpha, _mm256_add_pd(c3, _mm256_mul_pd(c225, s))),
-            vih2,
-        );
-        let t = _mm256_sub_pd(two, s);
-        let outer = _mm256_div_pd(
-            _mm256_mul_pd(
-                _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(c075, valpha), t), t),
-                vih2,
-            ),
-            s,
-        );
-        let f = _mm256_blendv_pd(
-            _mm256_and_pd(outer, _mm256_cmp_pd::<_CMP_LT_OQ>(s, two)),
-            inner,
-            _mm256_cmp_pd::<_CMP_LT_OQ>(s, one),
-        );
+        };
         let dot = _mm256_add_pd(
             _mm256_add_pd(
-                _mm256_mul_pd(_mm256_sub_pd(uxi, g(3)), dx),
-                _mm256_mul_pd(_mm256_sub_pd(uyi, g(4)), dy),
+                _mm256_mul_pd(_mm256_sub_pd(uxi, g(&q, 3)), q.dx),
+                _mm256_mul_pd(_mm256_sub_pd(uyi, g(&q, 4)), q.dy),
             ),
-            _mm256_mul_pd(_mm256_sub_pd(uzi, g(5)), dz),
+            _mm256_mul_pd(_mm256_sub_pd(uzi, g(&q, 5)), q.dz),
         );
-        let term = _mm256_mul_pd(_mm256_mul_pd(g(6), dot), f);
-        acc = _mm256_add_pd(acc, _mm256_and_pd(term, inside));
-        let med = _mm256_cmp_pd::<_CMP_GT_OQ>(g(9), zero);
-        let dmask = _mm256_and_pd(
-            _mm256_and_pd(inside, _mm256_and_pd(med, diff_on)),
-            _mm256_cmp_pd::<_CMP_GT_OQ>(r, zero),
-        );
-        if _mm256_movemask_pd(dmask) != 0 {
-            let hydro = if fourtakas {
-                let gdot = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(gx, dx), _mm256_mul_pd(gy, dy)),
-                    _mm256_mul_pd(gz, dz),
-                );
-                _mm256_mul_pd(_mm256_mul_pd(hydro_k, gdot), vinv_c0)
-            } else {
-                zero
-            };
-            let dterm = _mm256_mul_pd(
-                _mm256_mul_pd(
-                    _mm256_mul_pd(cm2, _mm256_sub_pd(_mm256_sub_pd(g(7), rhoi), hydro)),
-                    f,
-                ),
-                g(8),
-            );
-            accd = _mm256_add_pd(accd, _mm256_and_pd(dterm, dmask));
+        let term = _mm256_mul_pd(_mm256_mul_pd(g(&q, 6), dot), q.f);
+        acc = _mm256_add_pd(acc, _mm256_and_pd(term, q.inside));
+        if !diffusion {
+            continue;
         }
+        let medium = _mm256_cmp_pd::<_CMP_GT_OQ>(g(&q, 9), zero);
+        let mask = _mm256_and_pd(
+            _mm256_and_pd(q.inside, medium),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(q.r, zero),
+        );
+        if _mm256_movemask_pd(mask) == 0 {
+            continue;
+        }
+        let hydro = if fourtakas {
+            let gdot = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(gx, q.dx), _mm256_mul_pd(gy, q.dy)),
+                _mm256_mul_pd(gz, q.dz),
+            );
+            _mm256_mul_pd(_mm256_mul_pd(hydro_k, gdot), inv_c0_sq)
+        } else {
+            zero
+        };
+        let psi = _mm256_mul_pd(
+            _mm256_set1_pd(-2.0),
+            _mm256_sub_pd(_mm256_sub_pd(g(&q, 7), rhoi), hydro),
+        );
+        let dterm = _mm256_mul_pd(_mm256_mul_pd(psi, q.f), g(&q, 8));
+        accd = _mm256_add_pd(accd, _mm256_and_pd(dterm, mask));
     }
-    let mut a = [0.0; 4];
-    let mut d = [0.0; 4];
-    _mm256_storeu_pd(a.as_mut_ptr(), acc);
-    _mm256_storeu_pd(d.as_mut_ptr(), accd);
-    let drho = (a[0] + a[1]) + (a[2] + a[3]);
-    let diff = (d[0] + d[1]) + (d[2] + d[3]);
-    drho + w.delta * v.kernel.h * w.eos.c0 * diff
+    sum(acc) + w.delta * v.kernel.h * w.eos.c0 * sum(accd)
+}
+
+/// [`super::fluid_rates::water_acceleration`] of particle `i` over Verlet lists without the
+/// gradient correction, four neighbours at a time (module doc).
+///
+/// # Safety
+/// As [`water_continuity`], for `MomentumIn` (11 `f64`, `repr(C)`).
+#[target_feature(enable = "avx2")]
+pub unsafe fn water_acceleration(
+    v: &WaterPass,
+    rec: &[MomentumIn],
+    lists: &VerletLists,
+    i: usize,
+) -> (Vec3, u32) {
+    const STRIDE: i32 = (std::mem::size_of::<MomentumIn>() / 8) as i32;
+    let w = &v.water;
+    let ri = &rec[i];
+    let c = Reach::new(v, lists, &ri.pos);
+    let base = rec.as_ptr() as *const f64;
+    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
+    let (uxi, uyi, uzi) = (
+        _mm256_set1_pd(ri.visc_vel.x),
+        _mm256_set1_pd(ri.visc_vel.y),
+        _mm256_set1_pd(ri.visc_vel.z),
+    );
+    let (rhoi, pi_term, ci) = (
+        _mm256_set1_pd(ri.rho),
+        _mm256_set1_pd(ri.p_rho2),
+        _mm256_set1_pd(ri.sound),
+    );
+    let h = v.kernel.h;
+    let (vh, eps, half) = (
+        _mm256_set1_pd(h),
+        _mm256_set1_pd(0.01 * h * h),
+        _mm256_set1_pd(0.5),
+    );
+    let (alpha, beta) = (_mm256_set1_pd(w.alpha), _mm256_set1_pd(w.beta));
+    let zero = _mm256_setzero_pd();
+    let ghosts = v.wall_ghosts;
+    let (mut ax, mut ay, mut az) = (zero, zero, zero);
+    let mut pairs = 0;
+    for chunk in lists.list(i).chunks(4) {
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
+            continue;
+        };
+        pairs += q.count;
+        let (rhoj, massj) = (g(&q, 6), g(&q, 7));
+        let mut coef = _mm256_add_pd(pi_term, g(&q, 8));
+        // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`), of the neighbours the
+        // viscosity sees (not free-slip walls).
+        let vx = _mm256_add_pd(
+            _mm256_add_pd(
+                _mm256_mul_pd(_mm256_sub_pd(uxi, g(&q, 3)), q.dx),
+                _mm256_mul_pd(_mm256_sub_pd(uyi, g(&q, 4)), q.dy),
+            ),
+            _mm256_mul_pd(_mm256_sub_pd(uzi, g(&q, 5)), q.dz),
+        );
+        let mut viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
+        if !ghosts {
+            let wall = _mm256_cmp_pd::<_CMP_GT_OQ>(g(&q, 10), zero);
+            viscous = _mm256_andnot_pd(wall, viscous);
+        }
+        if _mm256_movemask_pd(viscous) != 0 {
+            let mu = _mm256_div_pd(
+                _mm256_mul_pd(vh, vx),
+                _mm256_add_pd(_mm256_mul_pd(q.r, q.r), eps),
+            );
+            let c_mean = _mm256_mul_pd(half, _mm256_add_pd(ci, g(&q, 9)));
+            let rho_mean = _mm256_mul_pd(half, _mm256_add_pd(rhoi, rhoj));
+            let pi = _mm256_div_pd(
+                _mm256_add_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_sub_pd(zero, alpha), c_mean), mu),
+                    _mm256_mul_pd(_mm256_mul_pd(beta, mu), mu),
+                ),
+                rho_mean,
+            );
+            coef = _mm256_add_pd(coef, _mm256_and_pd(pi, viscous));
+        }
+        // a_i -= ∇_i W_ij m_j coef, ∇_i W_ij = x_ij F.
+        let k = _mm256_and_pd(_mm256_mul_pd(massj, coef), q.inside);
+        ax = _mm256_sub_pd(ax, _mm256_mul_pd(_mm256_mul_pd(q.dx, q.f), k));
+        ay = _mm256_sub_pd(ay, _mm256_mul_pd(_mm256_mul_pd(q.dy, q.f), k));
+        az = _mm256_sub_pd(az, _mm256_mul_pd(_mm256_mul_pd(q.dz, q.f), k));
+    }
+    (Vec3::new(sum(ax), sum(ay), sum(az)) + v.gravity, pairs)
 }

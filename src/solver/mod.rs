@@ -146,8 +146,9 @@ pub struct Solver {
     /// (`physics::fluid_rates`; empty for soil).
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
-    /// Whether the continuity pass runs four neighbours at a time (`physics::fluid_rates_avx2`):
-    /// a water scene with the cubic spline on a CPU with AVX2.
+    /// Whether the water passes run four neighbours at a time (`physics::fluid_rates_avx2`):
+    /// a water scene with the cubic spline on a CPU with AVX2 (the force pass only without the
+    /// gradient correction).
     avx2: bool,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).

@@ -289,7 +289,7 @@ impl Solver {
                         Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]),
                         _ => w.eos.sound_speed(rho[i]),
                     },
-                    wall: kind[i] == Kind::Wall,
+                    wall: (kind[i] == Kind::Wall) as u8 as Real,
                 });
                 if w.gradient_correction {
                     let mut corr = std::mem::take(&mut self.correction);
@@ -297,7 +297,7 @@ impl Solver {
                     let (kernel, cells, records) =
                         (&self.scene.kernel, self.water_lists(), &self.momentum_in);
                     par_map(&mut corr, |i| {
-                        if !records[i].wall {
+                        if records[i].wall == 0.0 {
                             correction_matrix(kernel, records, cells, i)
                         } else {
                             Mat3::identity()
@@ -307,11 +307,23 @@ impl Solver {
                 }
                 let (pass, cells, records) =
                     (self.water_pass(w), self.water_lists(), &self.momentum_in);
+                let simd = self.avx2 && !w.gradient_correction;
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
-                    (*a, *n) = if !records[i].wall {
-                        water_acceleration(&pass, records, cells, i)
-                    } else {
+                    (*a, *n) = if records[i].wall > 0.0 {
                         (Vec3::zeros(), 0)
+                    } else if simd {
+                        #[cfg(target_arch = "x86_64")]
+                        // SAFETY: `avx2` is set only when the CPU has AVX2 (`Solver::new`); the
+                        // records cover every particle, so every listed index.
+                        unsafe {
+                            crate::physics::fluid_rates_avx2::water_acceleration(
+                                &pass, records, cells, i,
+                            )
+                        }
+                        #[cfg(not(target_arch = "x86_64"))]
+                        unreachable!()
+                    } else {
+                        water_acceleration(&pass, records, cells, i)
                     };
                 });
             }

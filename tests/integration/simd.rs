@@ -1,18 +1,25 @@
 #![cfg(target_arch = "x86_64")]
-//! The AVX2 continuity pass (`physics::fluid_rates_avx2`) gives the scalar pass's density rates
-//! to round-off, particle by particle: a dam break (walls, a periodic z axis, moving water)
-//! after 30 steps, and the bench's periodic water box in its shear flow.
+//! The AVX2 passes (`physics::fluid_rates_avx2`) give the scalar passes' density rates and
+//! accelerations to round-off, particle by particle: a dam break (walls, a periodic z axis,
+//! moving water) after 30 steps, the same with no-slip walls (whose ghost velocities enter the
+//! viscosity), and the bench's periodic water box in its shear flow.
 use super::common::scenario_path;
 use sphpms::bench::{self, SceneType};
 use sphpms::particles::Kind;
-use sphpms::physics::fluid_rates::{water_continuity, ContinuityIn, WaterPass};
+use sphpms::physics::fluid_rates::{
+    water_acceleration, water_continuity, ContinuityIn, MomentumIn, WaterPass,
+};
+use sphpms::physics::fluid_rates_avx2 as avx2;
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
-/// The largest difference between the two passes over the medium and body particles, and the
-/// largest rate.
-fn compare(s: &Solver) -> (f64, f64) {
+/// The largest differences between the scalar and AVX2 passes over the medium and body
+/// particles, each over the largest value: density rate, acceleration. The force pass's records
+/// take the wall stage's state of the last step (`visc_vel` is not public: the velocity stands in
+/// for it, the same for both passes).
+fn compare(s: &Solver, no_slip: bool) -> (f64, f64) {
     let p = &s.scene.particles;
+    let w = s.scene.water.unwrap();
     let rec: Vec<ContinuityIn> = (0..p.len())
         .map(|i| ContinuityIn {
             pos: p.pos[i],
@@ -23,47 +30,76 @@ fn compare(s: &Solver) -> (f64, f64) {
             medium: (p.kind[i] == Kind::Medium) as u8 as f64,
         })
         .collect();
+    let mom: Vec<MomentumIn> = (0..p.len())
+        .map(|i| MomentumIn {
+            pos: p.pos[i],
+            visc_vel: p.vel[i],
+            rho: p.rho[i],
+            mass: p.mass[i],
+            p_rho2: p.pressure[i] / (p.rho[i] * p.rho[i]),
+            sound: w.eos.sound_speed(p.rho[i]),
+            wall: (p.kind[i] == Kind::Wall) as u8 as f64,
+        })
+        .collect();
     let pass = WaterPass {
         kernel: s.scene.kernel,
         gravity: s.scene.gravity,
-        water: s.scene.water.unwrap(),
-        wall_ghosts: false,
+        water: w,
+        wall_ghosts: no_slip,
         correction: &[],
     };
     let lists = s.lists().unwrap();
-    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    let (mut worst, mut scale) = ([0.0f64; 2], [0.0f64; 2]);
     for i in (0..p.len()).filter(|&i| p.kind[i] != Kind::Wall) {
         let a = water_continuity(&pass, &rec, lists, i);
-        // SAFETY: the caller checked for AVX2; `rec` covers every particle.
-        let b =
-            unsafe { sphpms::physics::fluid_rates_avx2::water_continuity(&pass, &rec, lists, i) };
-        worst = worst.max((a - b).abs());
-        scale = scale.max(a.abs());
+        let (fa, na) = water_acceleration(&pass, &mom, lists, i);
+        // SAFETY: the caller checked for AVX2; the records cover every particle.
+        let (b, (fb, nb)) = unsafe {
+            (
+                avx2::water_continuity(&pass, &rec, lists, i),
+                avx2::water_acceleration(&pass, &mom, lists, i),
+            )
+        };
+        assert_eq!(na, nb, "particle {i}: pairs in the support");
+        worst = [worst[0].max((a - b).abs()), worst[1].max((fa - fb).norm())];
+        scale = [scale[0].max(a.abs()), scale[1].max(fa.norm())];
     }
-    (worst, scale)
+    (worst[0] / scale[0], worst[1] / scale[1])
 }
 
 #[test]
-fn the_avx2_continuity_pass_gives_the_scalar_rates() {
+fn the_avx2_passes_give_the_scalar_rates() {
     if !std::arch::is_x86_feature_detected!("avx2") {
         eprintln!("this CPU has no AVX2: nothing to compare");
         return;
     }
-    let sc = scenario::load(&scenario_path("dam-break"), &[])
-        .unwrap()
-        .scenario;
-    let mut dam = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
-    let mut others = bench::build(SceneType::WaterBox, 5000).unwrap();
-    for _ in 0..30 {
-        dam.step(1.0).unwrap();
-        others.step(1.0).unwrap();
-    }
-    for (name, s) in [("dam break", &dam), ("water box", &others)] {
-        let (worst, scale) = compare(s);
-        assert!(scale > 0.0, "{name}: no density rate to compare");
+    let scene = |sets: &[String]| {
+        let sc = scenario::load(&scenario_path("dam-break"), sets)
+            .unwrap()
+            .scenario;
+        Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap()
+    };
+    let mut runs = [
+        ("dam break", scene(&[]), false),
+        (
+            "dam break, no-slip walls",
+            scene(&["walls.0.slip=no-slip".to_string()]),
+            true,
+        ),
+        (
+            "water box",
+            bench::build(SceneType::WaterBox, 5000).unwrap(),
+            false,
+        ),
+    ];
+    for (name, s, no_slip) in &mut runs {
+        for _ in 0..30 {
+            s.step(1.0).unwrap();
+        }
+        let (rate, acc) = compare(s, *no_slip);
         assert!(
-            worst <= 1e-12 * scale,
-            "{name}: the passes differ by {worst:e} (largest rate {scale:e})"
+            rate <= 1e-12 && acc <= 1e-12,
+            "{name}: the passes differ by {rate:e} (density rate) and {acc:e} (acceleration), relative to the largest"
         );
     }
 }
