@@ -31,7 +31,7 @@ pub mod timestep;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{CellList, Neighbors, VerletLists};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
+use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPasses};
 use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::Scene;
 use parallel::{par_for, par_max};
@@ -59,18 +59,6 @@ fn list_skin(domain: &crate::neighbors::Domain, support: Real) -> Real {
         .map(|a| len[a] / 2.5 * (1.0 - 1e-9) - support)
         .fold(SKIN * support, Real::min)
         .max(0.0)
-}
-
-/// Whether this CPU runs the AVX2 passes.
-fn avx2_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
 }
 
 /// A stage of the step that the benchmarks time on its own.
@@ -146,10 +134,9 @@ pub struct Solver {
     /// (`physics::fluid_rates`; empty for soil).
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
-    /// Whether the water passes run four neighbours at a time (`physics::fluid_rates_avx2`):
-    /// a water scene with the cubic spline on a CPU with AVX2 (the force pass only without the
-    /// gradient correction).
-    avx2: bool,
+    /// The water passes' implementation: scalar, or four neighbours at a time with AVX2
+    /// (`physics::fluid_rates_avx2`) on a CPU that has it, with the cubic spline.
+    passes: WaterPasses,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -225,7 +212,7 @@ impl Solver {
             visc_vel: vec![Vec3::zeros(); n],
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
-            avx2: false,
+            passes: WaterPasses::default(),
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -240,7 +227,7 @@ impl Solver {
             scene,
         };
         if let Medium::Water(w) = medium {
-            s.avx2 = avx2_available() && s.scene.kernel.cubic().is_some();
+            s.passes = WaterPasses::detect(&s.scene.kernel);
             s.body_eos = s
                 .scene
                 .bodies

@@ -7,9 +7,7 @@ use super::{Medium, Solver};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{Neighbors, VerletLists};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{
-    water_acceleration, water_continuity, ContinuityIn, MomentumIn, WaterPass,
-};
+use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
@@ -181,23 +179,12 @@ impl Solver {
                 });
                 let (pass, cells, records) =
                     (self.water_pass(w), self.water_lists(), &self.continuity_in);
-                let simd = self.avx2;
+                let passes = self.passes;
                 par_map(&mut drho, |i| {
                     if kind[i] == Kind::Wall {
                         0.0
-                    } else if simd {
-                        #[cfg(target_arch = "x86_64")]
-                        // SAFETY: `avx2` is set only when the CPU has AVX2 (`Solver::new`); the
-                        // records cover every particle, so every listed index.
-                        unsafe {
-                            crate::physics::fluid_rates_avx2::water_continuity(
-                                &pass, records, cells, i,
-                            )
-                        }
-                        #[cfg(not(target_arch = "x86_64"))]
-                        unreachable!()
                     } else {
-                        water_continuity(&pass, records, cells, i)
+                        passes.continuity(&pass, records, cells, i)
                     }
                 });
             }
@@ -307,23 +294,12 @@ impl Solver {
                 }
                 let (pass, cells, records) =
                     (self.water_pass(w), self.water_lists(), &self.momentum_in);
-                let simd = self.avx2 && !w.gradient_correction;
+                let passes = self.passes;
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if records[i].wall > 0.0 {
                         (Vec3::zeros(), 0)
-                    } else if simd {
-                        #[cfg(target_arch = "x86_64")]
-                        // SAFETY: `avx2` is set only when the CPU has AVX2 (`Solver::new`); the
-                        // records cover every particle, so every listed index.
-                        unsafe {
-                            crate::physics::fluid_rates_avx2::water_acceleration(
-                                &pass, records, cells, i,
-                            )
-                        }
-                        #[cfg(not(target_arch = "x86_64"))]
-                        unreachable!()
                     } else {
-                        water_acceleration(&pass, records, cells, i)
+                        passes.acceleration(&pass, records, cells, i)
                     };
                 });
             }
