@@ -196,11 +196,6 @@ impl WaterPasses {
         Self { avx2 }
     }
 
-    /// Whether the AVX2 forms run.
-    pub fn avx2(&self) -> bool {
-        self.avx2
-    }
-
     /// [`water_continuity`] of particle `i`.
     #[inline]
     pub fn continuity(

@@ -5,9 +5,9 @@
 //! instead of branches, and each particle's sums run in four lanes added at the end. The same
 //! equations as the scalar passes, summed in another order: equal to round-off (the test `simd`
 //! compares them particle by particle). The solver uses them when the CPU has AVX2 and the
-//! kernel is the cubic spline (`Solver::new`; the force pass only without the gradient
-//! correction), on every thread alike, so results stay the same on any number of threads (but
-//! differ by round-off from a machine without AVX2).
+//! kernel is the cubic spline (`fluid_rates::WaterPasses`; the force pass only without the
+//! gradient correction), on every thread alike, so results stay the same on any number of
+//! threads (but differ by round-off from a machine without AVX2).
 //!
 //! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
 //! take one vector instruction where the scalar passes take four (README, Performance).
