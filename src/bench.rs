@@ -299,6 +299,134 @@ pub fn table(rows: &[Row]) -> String {
     s
 }
 
+/// The bench's rows of one scene type on `threads` threads, by size.
+fn rows_of(rows: &[Row], kind: SceneType, threads: usize) -> Vec<&Row> {
+    rows.iter()
+        .filter(|r| r.scene == kind.name() && r.threads == threads)
+        .collect()
+}
+
+/// Speed-up from 1 thread to `threads` of a scene type, at the size measured on both.
+fn speed_up(rows: &[Row], kind: SceneType, threads: usize) -> Option<(f64, usize)> {
+    let one = rows_of(rows, kind, 1);
+    let one = one.first()?;
+    let many = rows_of(rows, kind, threads)
+        .into_iter()
+        .find(|r| r.particles == one.particles)?;
+    Some((
+        many.particle_steps_per_s / one.particle_steps_per_s,
+        one.particles,
+    ))
+}
+
+/// How far apart the cost per particle-step of a scene type is over its sizes: the slowest
+/// row's cost over the fastest's, minus one.
+fn spread(rows: &[Row], kind: SceneType, threads: usize) -> Option<f64> {
+    let speeds: Vec<f64> = rows_of(rows, kind, threads)
+        .iter()
+        .map(|r| r.particle_steps_per_s)
+        .collect();
+    if speeds.len() < 2 {
+        return None;
+    }
+    let (lo, hi) = speeds
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    Some(hi / lo - 1.0)
+}
+
+/// The row of a scene type nearest 200k particles (the size of the speed targets).
+fn near_200k(rows: &[Row], kind: SceneType, threads: usize) -> Option<&Row> {
+    rows_of(rows, kind, threads)
+        .into_iter()
+        .min_by_key(|r| r.particles.abs_diff(200_000))
+}
+
+/// The table's figures against the performance targets of the project (issue 6): a Markdown
+/// table of target, measured value and whether it holds. The flatness target is checked on the
+/// periodic boxes, whose make-up does not change with size; the tanks' spreads are shown too
+/// (their share of cheap wall particles falls from about two thirds at 20k to a quarter at 1M).
+pub fn checks(rows: &[Row], threads: usize) -> String {
+    let mut s = String::from("| target | measured | holds |\n| --- | --- | --- |\n");
+    let mut line = |target: String, measured: String, holds: Option<bool>| {
+        let mark = match holds {
+            Some(true) => "yes",
+            Some(false) => "**no**",
+            None => "(shown)",
+        };
+        s += &format!("| {target} | {measured} | {mark} |\n");
+    };
+    if let Some(r) = near_200k(rows, SceneType::Water, threads) {
+        line(
+            format!(
+                "water dam break, {} particles: ≥ 1.5 M particle-steps/s",
+                r.particles
+            ),
+            format!("{:.3} M", r.particle_steps_per_s / 1e6),
+            Some(r.particle_steps_per_s >= 1.5e6),
+        );
+        line(
+            format!(
+                "water dam break, {} particles: ≥ 80 M pair interactions/s",
+                r.particles
+            ),
+            format!("{:.1} M", r.interactions_per_s / 1e6),
+            Some(r.interactions_per_s >= 80e6),
+        );
+    }
+    if let Some(r) = near_200k(rows, SceneType::Soil, threads) {
+        line(
+            format!(
+                "soil block, {} particles: ≥ 0.6 M particle-steps/s",
+                r.particles
+            ),
+            format!("{:.3} M", r.particle_steps_per_s / 1e6),
+            Some(r.particle_steps_per_s >= 0.6e6),
+        );
+    }
+    for kind in SceneType::ALL {
+        if let Some((x, n)) = speed_up(rows, kind, threads) {
+            line(
+                format!(
+                    "{}, {n} particles: speed-up 1 → {threads} threads ≥ 1.8",
+                    kind.name()
+                ),
+                format!("{x:.2}"),
+                Some(x >= 1.8),
+            );
+        }
+    }
+    for kind in SceneType::ALL {
+        if let Some(x) = spread(rows, kind, threads) {
+            let periodic = matches!(kind, SceneType::WaterBox | SceneType::SoilBox);
+            line(
+                format!(
+                    "{}: cost per particle-step within 20 % over the sizes",
+                    kind.name()
+                ),
+                format!("{:.1} % apart", 100.0 * x),
+                periodic.then_some(x <= 0.2),
+            );
+        }
+    }
+    for r in rows_of(rows, SceneType::SoilWithBody, threads) {
+        // Below 100k particles the program's own memory (about 20 MB) outweighs the scene's.
+        if r.particles >= 100_000 {
+            line(
+                format!(
+                    "soil block + body, {} particles: ≤ 400 bytes/particle",
+                    r.particles
+                ),
+                format!("{:.0}", r.bytes_per_particle),
+                Some(r.bytes_per_particle <= 400.0),
+            );
+        }
+    }
+    s
+}
+
 /// The CSV header and one row.
 pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step,runs,median_particle_steps_per_s";
 

@@ -47,7 +47,8 @@ enum Command {
     },
     /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes at several
     /// sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
-    /// rounds, the fastest kept; a table, also written to OUT/bench.csv.
+    /// rounds, the fastest kept; a table and its checks against the performance targets, also
+    /// written to OUT/bench.csv and OUT/bench.md.
     Bench {
         /// Approximate particle counts of the scenes.
         #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
@@ -264,9 +265,12 @@ fn bench(
             // a build of its Verlet lists, about every 7 steps in the bench's flows): with
             // fewer at 1M, its rows had 0.10 builds per step against 0.15, and looked cheaper.
             let k = steps.max(10);
-            plan.push((kind, n, k, threads));
+            // Small scenes time well under a second, where one busy moment of a shared
+            // machine weighs most: they run more often per round (they cost little).
+            let repeats = (150_000 / n.max(1)).clamp(1, 4);
+            plan.push((kind, n, k, threads, repeats));
             if threads > 1 && n == sizes[sizes.len() / 2] {
-                plan.push((kind, n, k, 1));
+                plan.push((kind, n, k, 1, repeats));
             }
         }
     }
@@ -274,43 +278,58 @@ fn bench(
     // machine slows one round of many measurements, not every round of one.
     let mut runs = vec![Vec::new(); plan.len()];
     for round in 1..=rounds {
-        for (m, &(kind, n, k, t)) in plan.iter().enumerate() {
+        for (m, &(kind, n, k, t, repeats)) in plan.iter().enumerate() {
             sphpms::note!(
-                "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps ...",
-                kind.name()
+                "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps{} ...",
+                kind.name(),
+                if repeats > 1 {
+                    format!(", {repeats} runs")
+                } else {
+                    String::new()
+                }
             );
-            // A fresh process per measurement: its peak resident set is the scene's.
-            let run = std::process::Command::new(&exe)
-                .args([
-                    "bench-one",
-                    kind.id(),
-                    &n.to_string(),
-                    &k.to_string(),
-                    &t.to_string(),
-                ])
-                .output();
-            let row = run.ok().filter(|o| o.status.success()).and_then(|o| {
-                parse_row(
-                    String::from_utf8_lossy(&o.stdout)
-                        .lines()
-                        .last()
-                        .unwrap_or(""),
-                )
-            });
-            match row {
-                Some(r) => runs[m].push(r),
-                None => {
-                    sphpms::note!(
-                        "error: {} at {n} particles: the measurement failed",
-                        kind.name()
-                    );
-                    return ExitCode::from(3);
+            for _ in 0..repeats {
+                // A fresh process per measurement: its peak resident set is the scene's.
+                let run = std::process::Command::new(&exe)
+                    .args([
+                        "bench-one",
+                        kind.id(),
+                        &n.to_string(),
+                        &k.to_string(),
+                        &t.to_string(),
+                    ])
+                    .output();
+                let row = run.ok().filter(|o| o.status.success()).and_then(|o| {
+                    parse_row(
+                        String::from_utf8_lossy(&o.stdout)
+                            .lines()
+                            .last()
+                            .unwrap_or(""),
+                    )
+                });
+                match row {
+                    Some(r) => runs[m].push(r),
+                    None => {
+                        sphpms::note!(
+                            "error: {} at {n} particles: the measurement failed",
+                            kind.name()
+                        );
+                        return ExitCode::from(3);
+                    }
                 }
             }
         }
     }
     let rows: Vec<_> = runs.iter().map(|r| best_of(r)).collect();
     sphpms::say!("{}", sphpms::bench::table(&rows).trim_end());
+    let checks = sphpms::bench::checks(&rows, threads);
+    sphpms::say!("\n{}", checks.trim_end());
+    let md = out.join("bench.md");
+    let page = sphpms::bench::table(&rows) + "\n" + &checks;
+    if let Err(e) = sphpms::io::atomic_write(&md, page.as_bytes()) {
+        sphpms::note!("error: {}: {e}", md.display());
+        return ExitCode::from(2);
+    }
     let csv = out.join("bench.csv");
     let text: Vec<String> = std::iter::once(sphpms::bench::CSV_HEADER.to_string())
         .chain(rows.iter().map(sphpms::bench::csv_row))
@@ -319,7 +338,7 @@ fn bench(
         sphpms::note!("error: {}: {e}", csv.display());
         return ExitCode::from(2);
     }
-    sphpms::say!("written to {}", csv.display());
+    sphpms::say!("written to {} and {}", csv.display(), md.display());
     ExitCode::SUCCESS
 }
 

@@ -1,6 +1,7 @@
 //! One integration test binary (links faster on 2 cores), one module per subject.
 mod bad_input;
 mod baselines;
+mod bench_checks;
 mod common;
 mod conservation;
 mod determinism;
