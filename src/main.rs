@@ -265,9 +265,15 @@ fn bench(
             // a build of its Verlet lists, about every 7 steps in the bench's flows): with
             // fewer at 1M, its rows had 0.10 builds per step against 0.15, and looked cheaper.
             let k = steps.max(10);
-            // Small scenes time well under a second, where one busy moment of a shared
-            // machine weighs most: they run more often per round (they cost little).
-            let repeats = (150_000 / n.max(1)).clamp(1, 4);
+            // Runs per round: small scenes time well under a second, where one busy moment of
+            // a shared machine weighs most, and a 2-thread run is slowed by a busy moment on
+            // either vCPU: the scenes up to the speed targets' size run more often (4 runs up
+            // to 50k particles, 2 up to 300k; they cost little next to the 1M rows).
+            let repeats = match n {
+                0..=50_000 => 4,
+                50_001..=300_000 => 2,
+                _ => 1,
+            };
             plan.push((kind, n, k, threads, repeats));
             if threads > 1 && n == sizes[sizes.len() / 2] {
                 plan.push((kind, n, k, 1, repeats));

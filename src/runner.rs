@@ -396,6 +396,7 @@ fn summarize(
             simulated_s: s.time,
             wall_s_per_simulated_s: if s.time > 0.0 { wall / s.time } else { 0.0 },
             threads: rayon::current_num_threads(),
+            pair_passes: s.pair_passes().to_string(),
         },
     }
 }

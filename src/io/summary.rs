@@ -34,6 +34,10 @@ pub struct Timing {
     pub simulated_s: f64,
     pub wall_s_per_simulated_s: f64,
     pub threads: usize,
+    /// The form of the pair passes: `"avx2"` or `"scalar"` (the water passes use AVX2 where
+    /// the CPU has it; results differ by round-off between the two). Empty in older summaries.
+    #[serde(default)]
+    pub pair_passes: String,
 }
 
 /// The whole summary.

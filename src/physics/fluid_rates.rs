@@ -196,6 +196,16 @@ impl WaterPasses {
         Self { avx2 }
     }
 
+    /// Which form the continuity and force passes run (`"avx2"` or `"scalar"`), for the run's
+    /// summary; `corrected`: the force pass applies the gradient correction (scalar only).
+    pub fn name(&self, corrected: bool) -> &'static str {
+        match (self.avx2, corrected) {
+            (false, _) => "scalar",
+            (true, false) => "avx2",
+            (true, true) => "avx2 continuity, scalar force",
+        }
+    }
+
     /// [`water_continuity`] of particle `i`.
     #[inline]
     pub fn continuity(

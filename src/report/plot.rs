@@ -298,6 +298,34 @@ fn log_label(v: &f64) -> String {
     }
 }
 
+/// Lines of at most this many points are drawn with markers at their points.
+const MARKED_LINE_POINTS: usize = 12;
+
+/// Whether two lines have the same x values and y values within 0.5 % of the y range, about
+/// the width of a line (one would hide the other).
+fn same_line(a: &[(f64, f64)], b: &[(f64, f64)], (y0, y1): (f64, f64)) -> bool {
+    let tol = 5e-3 * (y1 - y0).abs();
+    a.len() == b.len()
+        && !a.is_empty()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tol)
+}
+
+/// A tick label of a linear axis: plotters' own, without the sign of a zero ("-0.0").
+fn linear_label(v: &f64) -> String {
+    let s = plotters::data::float::FloatPrettyPrinter {
+        allow_scientific: false,
+        min_decimal: 1,
+        max_decimal: 5,
+    }
+    .print(*v);
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
 /// Thins a particle cloud to one point per cell of a 270 x 195 grid over the axes (about
 /// 2 x 2 pixels), keeping the first point of each cell.
 fn thin(points: &[(f64, f64)], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<(f64, f64)> {
@@ -340,6 +368,9 @@ where
             .y_labels(7)
             .x_label_formatter(&log_label)
             .y_label_formatter(&log_label);
+    } else {
+        mesh.x_label_formatter(&linear_label)
+            .y_label_formatter(&linear_label);
     }
     mesh.draw().map_err(|e| e.to_string())?;
     for (k, s) in panel.series.iter().enumerate() {
@@ -354,13 +385,47 @@ where
             .filter(|&p| drawable(false, p))
             .collect();
         match s.style {
-            Style::Line => chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(&s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                }),
+            Style::Line => {
+                // A line on top of an earlier one is dashed, and says so in the legend, so
+                // that both colours show; a line of a few points shows them as markers too.
+                let under = panel.series[..k]
+                    .iter()
+                    .find(|e| e.style == Style::Line && same_line(&e.points, &s.points, yr));
+                let label = match under {
+                    Some(e) => format!(
+                        "{}, on {}'s line",
+                        s.label,
+                        e.label.split(" (").next().unwrap_or("")
+                    ),
+                    None => s.label.clone(),
+                };
+                let few = pts.len() <= MARKED_LINE_POINTS;
+                if few {
+                    chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                        .map_err(|e| e.to_string())?;
+                }
+                let drawn = if under.is_some() {
+                    let dash = 6 + 4 * (k % 3) as u32;
+                    chart.draw_series(DashedLineSeries::new(
+                        pts,
+                        dash,
+                        dash,
+                        color.stroke_width(2),
+                    ))
+                } else {
+                    chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                };
+                drawn
+                    .map_err(|e| e.to_string())?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        let line =
+                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
+                        let dot = Circle::new((x + 10, y), if few { 3 } else { 0 }, color.filled());
+                        EmptyElement::at((0, 0)) + line + dot
+                    })
+            }
             Style::Markers => chart
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
                 .map_err(|e| e.to_string())?

@@ -328,6 +328,15 @@ impl Solver {
         Ok(())
     }
 
+    /// The form the pair passes run in, for the run's summary: the water passes' (`"avx2"`
+    /// or `"scalar"`, chosen by the CPU); soil passes are scalar.
+    pub fn pair_passes(&self) -> &'static str {
+        match self.medium {
+            Medium::Water(w) => self.passes.name(w.gradient_correction),
+            Medium::Soil(_) => "scalar",
+        }
+    }
+
     /// The Verlet lists of a water scene (`None` for soil).
     pub fn lists(&self) -> Option<&VerletLists> {
         self.lists.as_ref()
