@@ -358,15 +358,21 @@ pub fn checks(rows: &[Row], threads: usize) -> String {
         };
         s += &format!("| {target} | {measured} | {mark} |\n");
     };
+    // Speeds at 100k-200k particles (M particle-steps/s), and the water's pair interactions.
+    for (kind, target) in [(SceneType::Water, 1.5), (SceneType::Soil, 0.6)] {
+        if let Some(r) = near_200k(rows, kind, threads) {
+            line(
+                format!(
+                    "{}, {} particles: ≥ {target} M particle-steps/s",
+                    kind.name(),
+                    r.particles
+                ),
+                format!("{:.3} M", r.particle_steps_per_s / 1e6),
+                Some(r.particle_steps_per_s >= target * 1e6),
+            );
+        }
+    }
     if let Some(r) = near_200k(rows, SceneType::Water, threads) {
-        line(
-            format!(
-                "water dam break, {} particles: ≥ 1.5 M particle-steps/s",
-                r.particles
-            ),
-            format!("{:.3} M", r.particle_steps_per_s / 1e6),
-            Some(r.particle_steps_per_s >= 1.5e6),
-        );
         line(
             format!(
                 "water dam break, {} particles: ≥ 80 M pair interactions/s",
@@ -374,16 +380,6 @@ pub fn checks(rows: &[Row], threads: usize) -> String {
             ),
             format!("{:.1} M", r.interactions_per_s / 1e6),
             Some(r.interactions_per_s >= 80e6),
-        );
-    }
-    if let Some(r) = near_200k(rows, SceneType::Soil, threads) {
-        line(
-            format!(
-                "soil block, {} particles: ≥ 0.6 M particle-steps/s",
-                r.particles
-            ),
-            format!("{:.3} M", r.particle_steps_per_s / 1e6),
-            Some(r.particle_steps_per_s >= 0.6e6),
         );
     }
     for kind in SceneType::ALL {

@@ -287,13 +287,18 @@ fn log10_panel(panel: &Panel) -> Panel {
     p
 }
 
-/// A tick label of a log axis at log10 value `v`: the value with two significant digits.
+/// A tick label of a log axis at log10 value `v`: the value with two significant digits
+/// (1600, not the tick's exact 1585: 0.004 of a decade off, and readable).
 fn log_label(v: &f64) -> String {
     let x = 10f64.powf(*v);
+    let magnitude = x.log10().floor() as i32;
     if !(1e-3..1e5).contains(&x) {
         format!("{x:.1e}")
+    } else if magnitude >= 2 {
+        let unit = 10f64.powi(magnitude - 1);
+        format!("{:.0}", (x / unit).round() * unit)
     } else {
-        let decimals = (1 - x.log10().floor() as i32).max(0) as usize;
+        let decimals = (1 - magnitude).max(0) as usize;
         format!("{x:.decimals$}")
     }
 }
@@ -320,6 +325,11 @@ fn linear_label(v: &f64) -> String {
         max_decimal: 5,
     }
     .print(*v);
+    without_negative_zero(s)
+}
+
+/// A formatted number without the sign of a zero: "-0.0" becomes "0.0" (it reads as a loss).
+pub fn without_negative_zero(s: String) -> String {
     match s.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         _ => s,

@@ -386,12 +386,17 @@ pub fn classify(r: &SavedRun) -> (&'static str, String) {
         (
             "stable",
             format!(
-                "energy rise {:.2} %, change {:.1} %",
-                100.0 * rise,
-                100.0 * r.metric("energy_change")
+                "energy rise {} %, change {} %",
+                percent(rise, 2),
+                percent(r.metric("energy_change"), 1)
             ),
         )
     }
+}
+
+/// `100 x` with `decimals` decimals, a zero without its sign.
+fn percent(x: f64, decimals: usize) -> String {
+    super::plot::without_negative_zero(format!("{:.decimals$}", 100.0 * x))
 }
 
 /// The stability matrix as a coloured table.
