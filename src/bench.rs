@@ -188,6 +188,8 @@ pub struct Row {
     pub moving: usize,
     pub neighbours: f64,
     pub steps: u64,
+    /// Steps run before the timed ones.
+    pub warmup: u64,
     pub particle_steps_per_s: f64,
     pub interactions_per_s: f64,
     pub bytes_per_particle: f64,
@@ -231,9 +233,18 @@ fn peak_rss() -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Measures `steps` steps (after 2 warm-up steps) of a scene on `threads` threads. Run it in a
+/// Steps a measurement runs before the timed ones, by default.
+pub const WARMUP: u64 = 2;
+
+/// Measures `steps` steps (after `warmup` steps) of a scene on `threads` threads. Run it in a
 /// fresh process (the `bench` command does) so that the peak resident set is this scene's.
-pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Result<Row, String> {
+pub fn measure(
+    kind: SceneType,
+    target: usize,
+    steps: u64,
+    threads: usize,
+    warmup: u64,
+) -> Result<Row, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -248,7 +259,7 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
             .iter()
             .filter(|&&k| k != Kind::Wall)
             .count();
-        for _ in 0..2 {
+        for _ in 0..warmup {
             s.step(1.0).map_err(|e| e.to_string())?;
         }
         let (pairs0, builds0) = (s.interactions, s.rebuilds);
@@ -265,6 +276,7 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
             moving,
             neighbours: pairs / steps as f64 / moving as f64,
             steps,
+            warmup,
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             interactions_per_s: pairs / wall,
             bytes_per_particle: peak_rss() / n as f64,
@@ -278,17 +290,18 @@ pub fn measure(kind: SceneType, target: usize, steps: u64, threads: usize) -> Re
 /// The table as Markdown.
 pub fn table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| scene | threads | particles (moving) | neighbours | steps | M particle-steps/s (median) | M pair interactions/s | bytes/particle | builds/step |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        "| scene | threads | particles (moving) | neighbours | steps (after) | M particle-steps/s (median) | M pair interactions/s | bytes/particle | builds/step |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
     );
     for r in rows {
         s += &format!(
-            "| {} | {} | {} ({}) | {:.1} | {} | {:.3} ({:.3}) | {:.1} | {:.0} | {:.2} |\n",
+            "| {} | {} | {} ({}) | {:.1} | {} ({}) | {:.3} ({:.3}) | {:.1} | {:.0} | {:.2} |\n",
             r.scene,
             r.threads,
             r.particles,
             r.moving,
             r.neighbours,
             r.steps,
+            r.warmup,
             r.particle_steps_per_s / 1e6,
             r.median_particle_steps_per_s / 1e6,
             r.interactions_per_s / 1e6,
@@ -424,11 +437,11 @@ pub fn checks(rows: &[Row], threads: usize) -> String {
 }
 
 /// The CSV header and one row.
-pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step,runs,median_particle_steps_per_s";
+pub const CSV_HEADER: &str = "scene,threads,particles,moving,neighbours,steps,particle_steps_per_s,interactions_per_s,bytes_per_particle,builds_per_step,runs,median_particle_steps_per_s,warmup_steps";
 
 pub fn csv_row(r: &Row) -> String {
     format!(
-        "{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
         r.scene,
         r.threads,
         r.particles,
@@ -440,14 +453,15 @@ pub fn csv_row(r: &Row) -> String {
         r.bytes_per_particle,
         r.builds_per_step,
         r.runs,
-        r.median_particle_steps_per_s
+        r.median_particle_steps_per_s,
+        r.warmup
     )
 }
 
 /// Reads back a row written by [`csv_row`].
 pub fn parse_row(line: &str) -> Option<Row> {
     let c: Vec<&str> = line.trim().split(',').collect();
-    if c.len() != 12 {
+    if c.len() != 13 {
         return None;
     }
     let scene = SceneType::ALL
@@ -467,5 +481,6 @@ pub fn parse_row(line: &str) -> Option<Row> {
         builds_per_step: c[9].parse().ok()?,
         runs: c[10].parse().ok()?,
         median_particle_steps_per_s: c[11].parse().ok()?,
+        warmup: c[12].parse().ok()?,
     })
 }

@@ -53,9 +53,13 @@ enum Command {
         /// Approximate particle counts of the scenes.
         #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
         sizes: Vec<usize>,
-        /// Timed steps per measurement, at every size (after 2 warm-up steps; at least 10).
+        /// Timed steps per measurement, at every size (at least 10).
         #[arg(long, default_value_t = 20)]
         steps: u64,
+        /// Steps run before the timed ones (a soil flow's step gets dearer as its lattice
+        /// disorders: about 100 steps reach the steady cost).
+        #[arg(long, default_value_t = sphpms::bench::WARMUP)]
+        warmup: u64,
         /// Rounds over every measurement; a row keeps its fastest round (and shows the median):
         /// on a shared machine, other loads only ever slow a run down.
         #[arg(long, default_value_t = 3)]
@@ -100,6 +104,8 @@ enum Command {
         size: usize,
         steps: u64,
         threads: usize,
+        #[arg(default_value_t = sphpms::bench::WARMUP)]
+        warmup: u64,
     },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
@@ -152,9 +158,17 @@ fn main() -> ExitCode {
         Command::Bench {
             sizes,
             steps,
+            warmup,
             rounds,
             out,
-        } => bench(&sizes, steps, rounds, cli.threads.unwrap_or(2), &out),
+        } => bench(
+            &sizes,
+            steps,
+            warmup,
+            rounds,
+            cli.threads.unwrap_or(2),
+            &out,
+        ),
         Command::Report {
             paper,
             rerun,
@@ -208,6 +222,7 @@ fn main() -> ExitCode {
             size,
             steps,
             threads,
+            warmup,
         } => {
             let Some(kind) = sphpms::bench::SceneType::by_name(&scene) else {
                 let known: Vec<&str> = sphpms::bench::SceneType::ALL
@@ -220,7 +235,7 @@ fn main() -> ExitCode {
                 );
                 return ExitCode::from(2);
             };
-            match sphpms::bench::measure(kind, size, steps, threads) {
+            match sphpms::bench::measure(kind, size, steps, threads, warmup) {
                 Ok(r) => {
                     sphpms::say!("{}", sphpms::bench::csv_row(&r));
                     ExitCode::SUCCESS
@@ -237,6 +252,7 @@ fn main() -> ExitCode {
 fn bench(
     sizes: &[usize],
     steps: u64,
+    warmup: u64,
     rounds: usize,
     threads: usize,
     out: &std::path::Path,
@@ -286,7 +302,7 @@ fn bench(
     for round in 1..=rounds {
         for (m, &(kind, n, k, t, repeats)) in plan.iter().enumerate() {
             sphpms::note!(
-                "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps{} ...",
+                "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps after {warmup}{} ...",
                 kind.name(),
                 if repeats > 1 {
                     format!(", {repeats} runs")
@@ -303,6 +319,7 @@ fn bench(
                         &n.to_string(),
                         &k.to_string(),
                         &t.to_string(),
+                        &warmup.to_string(),
                     ])
                     .output();
                 let row = run.ok().filter(|o| o.status.success()).and_then(|o| {

@@ -11,6 +11,7 @@ fn row(kind: SceneType, threads: usize, particles: usize, speed: f64) -> Row {
         moving: particles,
         neighbours: 56.0,
         steps: 20,
+        warmup: 2,
         particle_steps_per_s: speed,
         interactions_per_s: 50.0 * speed,
         bytes_per_particle: 380.0,
