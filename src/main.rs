@@ -60,7 +60,7 @@ enum Command {
         /// disorders: about 100 steps reach the steady cost).
         #[arg(long, default_value_t = sphpms::bench::WARMUP)]
         warmup: u64,
-        /// Rounds over every measurement; a row keeps its fastest round (and shows the median):
+        /// Rounds over every measurement; a row keeps its fastest run (and shows the median):
         /// on a shared machine, other loads only ever slow a run down.
         #[arg(long, default_value_t = 3)]
         rounds: usize,
