@@ -14,7 +14,7 @@ use std::sync::Arc;
     about = "SPH + PMS validation harness (water, soil, rigid bodies)"
 )]
 struct Cli {
-    /// Worker threads (default: all cores; results are identical for any count).
+    /// Worker threads (default: all cores, for `bench` 2; results are identical for any count).
     #[arg(long, global = true)]
     threads: Option<usize>,
     #[command(subcommand)]
