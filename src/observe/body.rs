@@ -1,7 +1,8 @@
 //! Rigid-body measurements, recorded for every body of a scene: centre displacement from the
 //! initial centre, tilt of the long axis, angular velocity, rigidity error and the net force
 //! the medium and walls exert; at the end, the sinking drift rate (least-squares slope of
-//! `dy(t)` over the body's drift window) with the fit's R², and the settlement.
+//! `dy(t)` over the body's drift window) with the fit's R², and the settlement; and the
+//! smallest and largest density of the body's particles.
 
 use super::Observer;
 use crate::io::summary::Metric;
@@ -90,6 +91,8 @@ impl Observer for BodyObserver {
             "force_y_N",
             "force_z_N",
             "medium_contact",
+            "rho_min_kg_m3",
+            "rho_max_kg_m3",
         ]
         .iter()
         .map(|c| self.col(c))
@@ -109,6 +112,16 @@ impl Observer for BodyObserver {
             s.for_each_neighbor(slot[id as usize], |j, _, _| hit |= kind[j] == Kind::Medium);
             hit
         });
+        // The particles' density in the body's own units (the interface coupling computes them
+        // at the medium's reference density): the seed's PMS lets it drift.
+        let scale = b.mass_ratio();
+        let (rho_min, rho_max) =
+            b.ids
+                .iter()
+                .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &id| {
+                    let r = p.rho[slot[id as usize]] * scale;
+                    (lo.min(r), hi.max(r))
+                });
         vec![
             d.x,
             d.y,
@@ -123,6 +136,8 @@ impl Observer for BodyObserver {
             f.y,
             f.z,
             if touching { 1.0 } else { 0.0 },
+            rho_min,
+            rho_max,
         ]
     }
 

@@ -27,6 +27,16 @@ pub fn soil_elastic_energy(dp: &DruckerPrager, sigma: &Mat3, rho: Real) -> Real 
     (p * p / (2.0 * dp.bulk) + s.component_mul(&s).sum() / (4.0 * dp.shear)) / rho
 }
 
+/// Real mass of particle `i` (kg): a body particle's mass in the passes may be the medium's
+/// (`RigidBody::pair_density`).
+fn real_mass(s: &Solver, i: usize) -> Real {
+    let p = &s.scene.particles;
+    match p.kind[i] {
+        Kind::Body => p.mass[i] * s.scene.bodies.bodies[p.body[i] as usize].mass_ratio(),
+        _ => p.mass[i],
+    }
+}
+
 /// Total mechanical energy (J).
 pub fn mechanical_energy(s: &Solver) -> Real {
     let p: &Particles = &s.scene.particles;
@@ -36,7 +46,7 @@ pub fn mechanical_energy(s: &Solver) -> Real {
         if p.kind[i] == Kind::Wall {
             continue;
         }
-        e += p.mass[i] * (0.5 * p.vel[i].norm_squared() - g.dot(&p.pos[i]));
+        e += real_mass(s, i) * (0.5 * p.vel[i].norm_squared() - g.dot(&p.pos[i]));
         if p.kind[i] == Kind::Medium {
             e += p.mass[i]
                 * match s.medium {
@@ -55,7 +65,7 @@ pub fn energy_scale(s: &Solver, initial_energy: Real) -> Real {
     let (mut m, mut lo, mut hi) = (0.0, Real::INFINITY, Real::NEG_INFINITY);
     for i in 0..p.len() {
         if p.kind[i] != Kind::Wall {
-            m += p.mass[i];
+            m += real_mass(s, i);
             lo = lo.min(p.pos[i].y);
             hi = hi.max(p.pos[i].y);
         }

@@ -91,6 +91,20 @@ pub fn water_acceleration(
     cells: &impl Neighbors,
     i: usize,
 ) -> (Vec3, u32) {
+    water_acceleration_over(v, rec, cells, i, |_| true, v.gravity)
+}
+
+/// [`water_acceleration`] over the neighbours `j` with `keep(j)` only, plus `gravity` (the
+/// interface coupling of bodies sums its pairs with the medium and the others apart).
+#[inline]
+pub fn water_acceleration_over(
+    v: &WaterPass,
+    rec: &[MomentumIn],
+    cells: &impl Neighbors,
+    i: usize,
+    keep: impl Fn(usize) -> bool,
+    gravity: Vec3,
+) -> (Vec3, u32) {
     let w = &v.water;
     let h = v.kernel.h;
     let MomentumIn {
@@ -109,6 +123,9 @@ pub fn water_acceleration(
     let mut acc = Vec3::zeros();
     let mut pairs = 0u32;
     cells.for_each_neighbor(i, rec, |j, xij, r| {
+        if !keep(j) {
+            return;
+        }
         pairs += 1;
         let rj = &rec[j];
         let mut coef = pi_term + rj.p_rho2;
@@ -139,7 +156,7 @@ pub fn water_acceleration(
         };
         acc -= grad * (rj.mass * coef);
     });
-    (acc + v.gravity, pairs)
+    (acc + gravity, pairs)
 }
 
 /// Continuity and density diffusion for medium particle `i`.

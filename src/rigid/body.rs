@@ -1,4 +1,13 @@
 //! One rigid body and its PMS correction (the seed's eqs. 9-12 and the variants' changes).
+//!
+//! The exact rotations carry the angular momentum `L` about the centre in the world frame and
+//! take `ω = I(q)⁻¹ L` with the inertia of the orientation `ω` is used at: the orientation
+//! advances by the implicit midpoint rule `q' = exp(ω_½ Δt) q`, `ω_½ = I(q_½)⁻¹ L`,
+//! `q_½ = exp(ω_½ Δt/2) q` (a fixed number of fixed-point sweeps), and the particles leave the
+//! step with `ω' = I(q')⁻¹ L`, so that their own `Σ m r × v` is `L` again. A torque-free body
+//! keeps `L` to round-off and its energy `L·I⁻¹L/2` without drift (the rule is symmetric in
+//! time); setting `ω` from the old orientation's inertia instead turns `L` with the body
+//! (`L' = I(t+Δt) I(t)⁻¹ L`).
 
 use super::quaternion;
 use super::variants::{Centre, Rotation, Variant};
@@ -16,6 +25,9 @@ pub struct BodyState {
     pub omega: Vec3,
     pub orientation: UnitQuaternion<Real>,
     pub contact_force: Vec3,
+    pub angular_momentum: Vec3,
+    pub acceleration: Vec3,
+    pub angular_acceleration: Vec3,
 }
 
 /// A rigid body: its particles (by id), reference shape and rigid state.
@@ -23,16 +35,21 @@ pub struct BodyState {
 pub struct RigidBody {
     pub name: String,
     pub variant: Variant,
-    /// Body density (kg/m³): the reference density its particles are computed with.
+    /// Body density (kg/m³): its particles' real masses are `density` × their volume.
     pub density: Real,
+    /// Reference density its particles carry in the SPH passes (kg/m³): the body's own under
+    /// the seed's coupling, the medium's under the interface coupling.
+    pub pair_density: Real,
     /// Ids of its particles, ascending (the fixed order of every body sum).
     pub ids: Vec<u32>,
     pub mass: Vec<Real>,
     pub total_mass: Real,
     /// Reference shape: particle positions relative to the initial centre.
     pub r_ref: Vec<Vec3>,
-    /// Inertia tensor about the centre in the reference orientation (kg m²).
+    /// Inertia tensor about the centre in the reference orientation (kg m²), with the weights
+    /// of the variant's eq. (10) (each particle's mass, or their mean for the plain centre).
     pub inertia_ref: Mat3,
+    inertia_ref_inv: Mat3,
     /// Centre X (m), velocity V (m/s), angular velocity ω (rad/s), orientation q.
     pub centre: Vec3,
     pub velocity: Vec3,
@@ -41,6 +58,14 @@ pub struct RigidBody {
     pub centre0: Vec3,
     /// Net force the medium and walls exert on the body in the last step (N).
     pub contact_force: Vec3,
+    /// Held in place: the correction keeps the body where it is (the force is still summed).
+    pub held: bool,
+    /// Angular momentum about the centre, world frame (kg m²/s).
+    pub angular_momentum: Vec3,
+    /// Linear and angular acceleration of the last step (m/s², rad/s²): the interface coupling
+    /// extrapolates the medium's pressure with them (`Bodies::particle_acceleration`).
+    pub acceleration: Vec3,
+    pub angular_acceleration: Vec3,
     x_start: Vec<Vec3>,
 }
 
@@ -51,11 +76,12 @@ fn inertia(r: &[Vec3], m: &[Real]) -> Mat3 {
 }
 
 impl RigidBody {
-    /// A body from its particles' ids, positions and masses (ids ascending).
+    /// A body from its particles' ids, positions and real masses (ids ascending);
+    /// `pair_density`: the reference density of its particles in the passes.
     pub fn new(
         name: &str,
         variant: Variant,
-        density: Real,
+        (density, pair_density): (Real, Real),
         ids: Vec<u32>,
         pos: &[Vec3],
         mass: Vec<Real>,
@@ -67,11 +93,18 @@ impl RigidBody {
             .fold(Vec3::zeros(), |a, (x, &m)| a + x * m)
             / total_mass;
         let r_ref: Vec<Vec3> = pos.iter().map(|x| x - centre).collect();
-        let inertia_ref = inertia(&r_ref, &mass);
+        let weights = if variant.centre == Centre::PlainMean {
+            vec![total_mass / mass.len().max(1) as Real; mass.len()]
+        } else {
+            mass.clone()
+        };
+        let inertia_ref = inertia(&r_ref, &weights);
         Self {
             name: name.into(),
             variant,
             density,
+            pair_density,
+            inertia_ref_inv: inertia_ref.try_inverse().unwrap_or_else(Mat3::zeros),
             x_start: pos.to_vec(),
             ids,
             mass,
@@ -84,7 +117,38 @@ impl RigidBody {
             orientation: UnitQuaternion::identity(),
             centre0: centre,
             contact_force: Vec3::zeros(),
+            held: false,
+            angular_momentum: Vec3::zeros(),
+            acceleration: Vec3::zeros(),
+            angular_acceleration: Vec3::zeros(),
         }
+    }
+
+    /// Real mass over the mass its particles carry in the passes.
+    pub fn mass_ratio(&self) -> Real {
+        self.density / self.pair_density
+    }
+
+    /// Inertia tensor about the centre at orientation `q`, and its inverse.
+    fn inertia_at(&self, q: &UnitQuaternion<Real>) -> (Mat3, Mat3) {
+        let r = quaternion::matrix(q);
+        (
+            r * self.inertia_ref * r.transpose(),
+            r * self.inertia_ref_inv * r.transpose(),
+        )
+    }
+
+    /// The orientation after `dt` and the angular velocity there, for angular momentum `l`
+    /// (implicit midpoint rule, see the module doc).
+    fn rotate(&self, l: &Vec3, dt: Real) -> (UnitQuaternion<Real>, Vec3) {
+        let q0 = self.orientation;
+        let mut w = self.inertia_at(&q0).1 * l;
+        for _ in 0..4 {
+            let half = quaternion::advance(&q0, &w, 0.5 * dt);
+            w = self.inertia_at(&half).1 * l;
+        }
+        let q1 = quaternion::advance(&q0, &w, dt);
+        (q1, self.inertia_at(&q1).1 * l)
     }
 
     pub fn state(&self) -> BodyState {
@@ -94,6 +158,9 @@ impl RigidBody {
             omega: self.omega,
             orientation: self.orientation,
             contact_force: self.contact_force,
+            angular_momentum: self.angular_momentum,
+            acceleration: self.acceleration,
+            angular_acceleration: self.angular_acceleration,
         }
     }
 
@@ -103,12 +170,16 @@ impl RigidBody {
         self.omega = s.omega;
         self.orientation = s.orientation;
         self.contact_force = s.contact_force;
+        self.angular_momentum = s.angular_momentum;
+        self.acceleration = s.acceleration;
+        self.angular_acceleration = s.angular_acceleration;
     }
 
     /// Sets a rigid initial motion on the body's particles.
     pub fn set_motion(&mut self, p: &mut Particles, slot: &[usize], velocity: Vec3, omega: Vec3) {
         self.velocity = velocity;
         self.omega = omega;
+        self.angular_momentum = self.inertia_at(&self.orientation).0 * omega;
         for &id in &self.ids {
             let s = slot[id as usize];
             p.vel[s] = velocity + omega.cross(&(p.pos[s] - self.centre));
@@ -122,7 +193,17 @@ impl RigidBody {
         }
     }
 
-    /// Replaces the provisional motion `x̂, v̂` of the particles by a rigid one.
+    /// Rigid acceleration (m/s²) of a body point at `x`, from the last step's motion:
+    /// `A + α × r + ω × (ω × r)`, `r = x - X`.
+    pub fn point_acceleration(&self, x: &Vec3) -> Vec3 {
+        let r = x - self.centre;
+        self.acceleration
+            + self.angular_acceleration.cross(&r)
+            + self.omega.cross(&self.omega.cross(&r))
+    }
+
+    /// Replaces the provisional motion `x̂, v̂` of the particles by a rigid one (`acc`: the
+    /// particles' accelerations with the body's real masses).
     pub fn correct(
         &mut self,
         p: &mut Particles,
@@ -144,13 +225,17 @@ impl RigidBody {
         }
         self.contact_force = force - gravity * self.total_mass;
         let v = self.variant;
-        let (x1, vel) = if v.force_based {
-            // Newton-Euler with the gyroscopic term: I ω̇ = τ - ω × (I ω).
+        let exact = v.force_based || v.rotation == Rotation::Exact;
+        let (velocity0, omega0) = (self.velocity, self.omega);
+        let (x1, vel) = if self.held {
+            self.angular_momentum = Vec3::zeros();
+            self.omega = Vec3::zeros();
+            (x0, Vec3::zeros())
+        } else if v.force_based {
+            // Newton-Euler: V += F/M Δt, L += τ Δt (world frame; the gyroscopic term of Euler's
+            // equation is the turning of I(q) in ω = I(q)⁻¹ L).
             self.velocity += force / self.total_mass * dt;
-            let r = quaternion::matrix(&self.orientation);
-            let i_world = r * self.inertia_ref * r.transpose();
-            let inv = i_world.try_inverse().unwrap_or_else(Mat3::zeros);
-            self.omega += inv * (torque - self.omega.cross(&(i_world * self.omega))) * dt;
+            self.angular_momentum += torque * dt;
             (x0 + self.velocity * dt, self.velocity)
         } else {
             let x1 = match v.centre {
@@ -190,21 +275,24 @@ impl RigidBody {
                 }
             };
             let w: Vec<Real> = (0..n).map(weight).collect();
-            let i_g = inertia(&r, &w);
             let l = (0..n).fold(Vec3::zeros(), |a, k| {
                 a + r[k].cross(&p.vel[slots[k]]) * w[k]
             });
-            self.omega = i_g
-                .try_inverse()
-                .map(|inv| inv * l)
-                .unwrap_or_else(Vec3::zeros);
+            self.angular_momentum = l;
+            if !exact {
+                self.omega = inertia(&r, &w)
+                    .try_inverse()
+                    .map(|inv| inv * l)
+                    .unwrap_or_else(Vec3::zeros);
+            }
             (x1, (x1 - x0) / dt)
         };
         self.velocity = vel;
-        let exact = v.force_based || v.rotation == Rotation::Exact;
-        if exact {
-            self.orientation = quaternion::advance(&self.orientation, &self.omega, dt);
+        if exact && !self.held {
+            (self.orientation, self.omega) = self.rotate(&self.angular_momentum, dt);
         }
+        self.acceleration = (vel - velocity0) / dt;
+        self.angular_acceleration = (self.omega - omega0) / dt;
         let rot = quaternion::matrix(&self.orientation);
         for (k, &s) in slots.iter().enumerate() {
             if exact {
@@ -219,7 +307,7 @@ impl RigidBody {
                 p.vel[s] = (xk - self.x_start[k]) / dt;
             }
             if v.density_reset {
-                p.rho[s] = self.density;
+                p.rho[s] = self.pair_density;
                 p.pressure[s] = 0.0;
             }
         }

@@ -1,18 +1,27 @@
 //! The PMS variants. Each differs from `paper` (the seed's eqs. 9-12, kept exactly) in one idea:
 //!
-//! | variant | centre `X^{t+Δt}` | rotation | body density | motion from |
-//! | --- | --- | --- | --- | --- |
-//! | `paper` | plain mean of provisional positions | linearised `ω × r Δt` | integrated | provisional particles |
-//! | `mass-weighted` | mass-weighted mean (and mass-weighted `I_G`) | linearised | integrated | provisional particles |
-//! | `momentum-centre` | `X^t + V Δt`, `V` = mean provisional momentum / mass | linearised | integrated | provisional particles |
-//! | `exact-rotation` | plain mean | quaternion on a stored reference shape | integrated | provisional particles |
-//! | `density-reset` | plain mean | linearised | reset to the body density each step | provisional particles |
-//! | `rigid-continuity` | plain mean | linearised | integrated with the *rigid* velocities (correction before the continuity pass) | provisional particles |
-//! | `newton-euler` | `X += V Δt`, `V += F/M Δt` | quaternion, Euler's equation with `ω × Iω` | integrated | sum of forces and torques |
-//! | `recommended` | momentum | quaternion | integrated with the rigid velocities | provisional particles |
+//! | variant | centre `X^{t+Δt}` | rotation | body density | motion from | medium-body pairs |
+//! | --- | --- | --- | --- | --- | --- |
+//! | `paper` | plain mean of provisional positions | linearised `ω × r Δt` | integrated | provisional particles | seed |
+//! | `mass-weighted` | mass-weighted mean (and mass-weighted `I_G`) | linearised | integrated | provisional particles | seed |
+//! | `momentum-centre` | `X^t + V Δt`, `V` = mean provisional momentum / mass | linearised | integrated | provisional particles | seed |
+//! | `exact-rotation` | plain mean | quaternion on a stored reference shape, `ω = I(t+Δt)⁻¹ L` | integrated | provisional particles | seed |
+//! | `density-reset` | plain mean | linearised | reset to the body density each step | provisional particles | seed |
+//! | `rigid-continuity` | plain mean | linearised | integrated with the *rigid* velocities (correction before the continuity pass) | provisional particles | seed |
+//! | `newton-euler` | `X += V Δt`, `V += F/M Δt` | quaternion, `L += τ Δt` in the world frame, `ω = I(t+Δt)⁻¹ L` | integrated | sum of forces and torques | seed |
+//! | `interface` | plain mean | linearised | integrated | provisional particles | interface |
+//! | `recommended` | momentum | quaternion | integrated with the rigid velocities | provisional particles | interface |
+//!
+//! Medium-body pairs (`Coupling`): `seed` computes the body's particles as a medium of the
+//! body's own density, so that a medium neighbour's stress enters the pair term scaled by the
+//! density ratio (the net force leans towards the body's own weight); `interface` gives the
+//! body particles the medium's reference density and, in their pairs with the medium, the
+//! medium's pressure or stress extrapolated onto them (`solver::interface`), and moves the body
+//! with its real mass.
 //!
 //! `recommended` combines the ideas that the measurements (README, "PMS variants") show remove
-//! the drift while keeping the seed's provisional-particle coupling.
+//! the drift and give the medium's force independent of the density ratio, while keeping the
+//! seed's provisional-particle coupling.
 
 /// Where the body's new centre comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +40,19 @@ pub enum Rotation {
     Exact,
 }
 
+/// How the body's particles enter the pair terms of the SPH passes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coupling {
+    /// The seed's: a medium of the body's own density (mass `ρ_b Δd³`, equation of state with
+    /// reference density `ρ_b`) in every pair.
+    Seed,
+    /// Fluid-equivalent particles (mass `ρ_m Δd³` of the medium's reference density `ρ_m`);
+    /// towards the medium they carry the medium's state extrapolated onto them (Adami et al.
+    /// 2012, eqs. 22-23, with the particle's rigid acceleration), towards walls and other
+    /// bodies their own compression; the rigid motion uses the body's real mass.
+    Interface,
+}
+
 /// A PMS variant: a combination of ideas, or the force-based comparator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Variant {
@@ -44,6 +66,8 @@ pub struct Variant {
     /// Apply the rigid correction before the continuity pass, so that the body particles'
     /// density changes with their rigid velocities, not with the provisional (deforming) ones.
     pub rigid_continuity: bool,
+    /// How medium-body pairs are computed.
+    pub coupling: Coupling,
 }
 
 const fn v(
@@ -53,6 +77,7 @@ const fn v(
     density_reset: bool,
     force_based: bool,
     rigid_continuity: bool,
+    coupling: Coupling,
 ) -> Variant {
     Variant {
         name,
@@ -61,75 +86,22 @@ const fn v(
         density_reset,
         force_based,
         rigid_continuity,
+        coupling,
     }
 }
 
 /// Every variant, `paper` first.
-pub const ALL: [Variant; 8] = [
-    v(
-        "paper",
-        Centre::PlainMean,
-        Rotation::Linearised,
-        false,
-        false,
-        false,
-    ),
-    v(
-        "mass-weighted",
-        Centre::MassMean,
-        Rotation::Linearised,
-        false,
-        false,
-        false,
-    ),
-    v(
-        "momentum-centre",
-        Centre::Momentum,
-        Rotation::Linearised,
-        false,
-        false,
-        false,
-    ),
-    v(
-        "exact-rotation",
-        Centre::PlainMean,
-        Rotation::Exact,
-        false,
-        false,
-        false,
-    ),
-    v(
-        "density-reset",
-        Centre::PlainMean,
-        Rotation::Linearised,
-        true,
-        false,
-        false,
-    ),
-    v(
-        "rigid-continuity",
-        Centre::PlainMean,
-        Rotation::Linearised,
-        false,
-        false,
-        true,
-    ),
-    v(
-        "newton-euler",
-        Centre::Momentum,
-        Rotation::Exact,
-        false,
-        true,
-        false,
-    ),
-    v(
-        "recommended",
-        Centre::Momentum,
-        Rotation::Exact,
-        false,
-        false,
-        true,
-    ),
+#[rustfmt::skip]
+pub const ALL: [Variant; 9] = [
+    v("paper", Centre::PlainMean, Rotation::Linearised, false, false, false, Coupling::Seed),
+    v("mass-weighted", Centre::MassMean, Rotation::Linearised, false, false, false, Coupling::Seed),
+    v("momentum-centre", Centre::Momentum, Rotation::Linearised, false, false, false, Coupling::Seed),
+    v("exact-rotation", Centre::PlainMean, Rotation::Exact, false, false, false, Coupling::Seed),
+    v("density-reset", Centre::PlainMean, Rotation::Linearised, true, false, false, Coupling::Seed),
+    v("rigid-continuity", Centre::PlainMean, Rotation::Linearised, false, false, true, Coupling::Seed),
+    v("newton-euler", Centre::Momentum, Rotation::Exact, false, true, false, Coupling::Seed),
+    v("interface", Centre::PlainMean, Rotation::Linearised, false, false, false, Coupling::Interface),
+    v("recommended", Centre::Momentum, Rotation::Exact, false, false, true, Coupling::Interface),
 ];
 
 impl Variant {

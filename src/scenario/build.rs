@@ -10,6 +10,7 @@ use crate::neighbors::Domain;
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Tait;
 use crate::physics::soil::drucker_prager_bui2008::DruckerPrager;
+use crate::rigid::variants::Coupling;
 use crate::rigid::{Bodies, RigidBody, Variant};
 use std::sync::LazyLock;
 
@@ -76,6 +77,14 @@ pub struct Scene {
     pub bodies: Bodies,
     /// Initial velocity and angular velocity of each body.
     pub body_motion: Vec<(Vec3, Vec3)>,
+    /// Sites of the blocks left empty because they lie within half a spacing of a body's box.
+    pub medium_left_out: usize,
+}
+
+/// Whether `x` lies within half a spacing `dx` of the box of `b` (a block's site there is left
+/// empty: the body takes the place of the medium).
+fn near_body(x: &Vec3, b: &schema::Body, dx: Real) -> bool {
+    (0..3).all(|a| (x[a] - b.center[a]).abs() < 0.5 * (b.size[a] + dx) * (1.0 - 1e-9))
 }
 
 fn v3(a: &[f64; 3]) -> Vec3 {
@@ -201,6 +210,7 @@ impl Scene {
         let wall_material = material_names.len() as u16;
         material_names.push("wall".into());
         let mut p = Particles::default();
+        let mut medium_left_out = 0;
         for b in &s.blocks {
             let mat = s
                 .materials
@@ -211,6 +221,10 @@ impl Scene {
             let top = hi.y;
             let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic);
             for x in sites {
+                if s.bodies.iter().any(|body| near_body(&x, body, dx)) {
+                    medium_left_out += 1;
+                    continue;
+                }
                 let (rho, pressure, stress) = match (&water, &soil) {
                     (Some(w), _) if b.hydrostatic => {
                         let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
@@ -261,6 +275,12 @@ impl Scene {
             let n: Vec<usize> = (0..3).map(|a| count(b.size[a], dx).max(1)).collect();
             let centre = v3(&b.center);
             let first = p.len() as u32;
+            let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
+            // The reference density of the body's particles in the passes (`Coupling`).
+            let pair_density = match variant.coupling {
+                Coupling::Seed => b.density,
+                Coupling::Interface => wall_rho,
+            };
             for k in 0..n[2] {
                 for j in 0..n[1] {
                     for i in 0..n[0] {
@@ -274,8 +294,8 @@ impl Scene {
                             mat,
                             bi as u32,
                             centre + off * dx,
-                            b.density,
-                            b.density * dx * dx * dx,
+                            pair_density,
+                            pair_density * dx * dx * dx,
                             0.0,
                         );
                     }
@@ -283,11 +303,11 @@ impl Scene {
             }
             let ids: Vec<u32> = (first..p.len() as u32).collect();
             let pos: Vec<Vec3> = ids.iter().map(|&id| p.pos[id as usize]).collect();
-            let mass: Vec<Real> = ids.iter().map(|&id| p.mass[id as usize]).collect();
-            let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
-            bodies
-                .bodies
-                .push(RigidBody::new(&b.name, variant, b.density, ids, &pos, mass));
+            let mass = vec![b.density * dx * dx * dx; ids.len()];
+            let mut body =
+                RigidBody::new(&b.name, variant, (b.density, pair_density), ids, &pos, mass);
+            body.held = b.held;
+            bodies.bodies.push(body);
             body_motion.push((v3(&b.velocity), v3(&b.angular_velocity)));
         }
         if soil.is_some() {
@@ -333,6 +353,7 @@ impl Scene {
             blocks,
             bodies,
             body_motion,
+            medium_left_out,
         })
     }
 

@@ -253,7 +253,7 @@ pub struct Body {
     /// Density (kg/m³); a person is about 1000.
     pub density: f64,
     /// PMS variant: paper, mass-weighted, momentum-centre, exact-rotation, density-reset,
-    /// newton-euler, recommended.
+    /// rigid-continuity, newton-euler, interface, recommended.
     #[serde(default = "default_variant")]
     pub variant: String,
     /// Initial velocity (m/s).
@@ -266,6 +266,10 @@ pub struct Body {
     /// default: the second half of the run.
     #[serde(default)]
     pub drift_window: Option<[f64; 2]>,
+    /// Held in place: the body does not move (no initial motion allowed), and the force the
+    /// medium and walls exert on it is still measured (`B_force_*_N`).
+    #[serde(default)]
+    pub held: bool,
 }
 
 fn default_variant() -> String {

@@ -357,6 +357,11 @@ impl Scenario {
             finite3(&format!("{key}.center"), &b.center)?;
             finite3(&format!("{key}.velocity"), &b.velocity)?;
             finite3(&format!("{key}.angular_velocity"), &b.angular_velocity)?;
+            if b.held && (b.velocity != [0.0; 3] || b.angular_velocity != [0.0; 3]) {
+                return Err(format!(
+                    "key `{key}.held` = true: a held body cannot have an initial velocity or angular velocity"
+                ));
+            }
             positive(&format!("{key}.density"), b.density)?;
             for a in 0..3 {
                 positive(&format!("{key}.size"), b.size[a])?;
@@ -391,17 +396,16 @@ impl Scenario {
                     ));
                 }
             }
-            let overlaps = |lo: &[f64; 3], hi: &[f64; 3]| {
-                (0..3).all(|a| {
-                    b.center[a] - 0.5 * b.size[a] < hi[a] - 1e-9
-                        && lo[a] < b.center[a] + 0.5 * b.size[a] - 1e-9
-                })
-            };
-            if let Some(o) = self.blocks.iter().find(|o| overlaps(&o.min, &o.max)) {
-                return Err(format!(
-                    "key `{key}.center` = {:?}: the body overlaps block \"{}\"",
-                    b.center, o.name
-                ));
+            // A body inside a block takes the medium's place (`scenario::build`); inside a wall
+            // it cannot.
+            let dx = self.numerics.spacing;
+            for (t, tank) in self.walls.iter().enumerate() {
+                if let Some(face) = body_in_wall(b, tank, &self.domain, dx) {
+                    return Err(format!(
+                        "key `{key}.center` = {:?}: the body \"{}\" overlaps the {face} wall of walls[{t}]",
+                        b.center, b.name
+                    ));
+                }
             }
         }
         if self.blocks.is_empty() && self.bodies.is_empty() {
@@ -409,4 +413,38 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The closed face of `tank` whose wall layers the box of body `b` overlaps, if any.
+fn body_in_wall(
+    b: &super::schema::Body,
+    tank: &super::schema::Tank,
+    domain: &super::schema::DomainSpec,
+    dx: f64,
+) -> Option<&'static str> {
+    let names = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
+    let pad = tank.layers as f64 * dx;
+    let (lo, hi): (Vec<f64>, Vec<f64>) = (0..3)
+        .map(|a| (b.center[a] - 0.5 * b.size[a], b.center[a] + 0.5 * b.size[a]))
+        .unzip();
+    // The body must reach into the tank's outer box along every axis to touch a wall.
+    let mut faces = Vec::new();
+    for a in 0..3 {
+        if domain.periodic[a] {
+            continue;
+        }
+        let closed = |s: usize| !tank.open.iter().any(|f| f == names[a][s]);
+        let outer_lo = tank.min[a] - if closed(0) { pad } else { 0.0 };
+        let outer_hi = tank.max[a] + if closed(1) { pad } else { 0.0 };
+        if hi[a] <= outer_lo + 1e-9 || lo[a] >= outer_hi - 1e-9 {
+            return None;
+        }
+        if closed(0) && lo[a] < tank.min[a] - 1e-9 {
+            faces.push(names[a][0]);
+        }
+        if closed(1) && hi[a] > tank.max[a] + 1e-9 {
+            faces.push(names[a][1]);
+        }
+    }
+    faces.first().copied()
 }

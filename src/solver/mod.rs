@@ -7,7 +7,8 @@
 //!    water scenes only when their Verlet lists no longer hold (`neighbors::verlet_list`), and
 //!    then with the lists;
 //! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
-//!    (soil) and ghost velocity of every wall particle, gathered from the medium;
+//!    (soil) and ghost velocity of every wall particle, gathered from the medium; then the
+//!    medium's state extrapolated onto the particles of interface-coupled bodies (`interface`);
 //! 4. force pass: momentum of every medium and body particle; kick `v += a dt`, drift `x += v dt`
 //!    (the body particles' `x̂, v̂` of the seed's PMS);
 //! 5. rigid bodies whose variant corrects before the continuity pass (`rigid-continuity`);
@@ -17,13 +18,15 @@
 //!    the Drucker-Prager stress rate); `ρ += Dρ/Dt dt`, `σ += dσ/dt dt` returned to the yield
 //!    surface; pressure;
 //! 7. the other rigid bodies: the rigid motion of their PMS variant (`rigid`), seed eqs. 9-12;
-//! 8. blow-up checks (NaN, runaway speed, a particle out of the domain).
+//! 8. blow-up checks (NaN, runaway speed, a particle out of the domain; and, before the step,
+//!    a CFL step below [`DT_FLOOR`] of the run's first step).
 //!
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
 //! from neighbours and write only their own particle, so the result is bit-for-bit the same on
 //! any number of threads. Only this module and `parallel` use threads (the cell list's sort
 //! and the Verlet lists' build and check go through `parallel`).
 
+mod interface;
 pub mod parallel;
 mod passes;
 pub mod timestep;
@@ -61,6 +64,11 @@ fn list_skin(domain: &crate::neighbors::Domain, support: Real) -> Real {
         .max(0.0)
 }
 
+/// A run stops (exit 3) when its CFL step falls below this fraction of its first step: a step
+/// that small means a particle's sound speed or acceleration ran away, and the run would take
+/// a thousand times longer than planned without saying why.
+pub const DT_FLOOR: Real = 1e-3;
+
 /// A stage of the step that the benchmarks time on its own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -95,6 +103,7 @@ pub struct SolverState {
     /// Positions the water's Verlet lists were last built from, in the particles' order
     /// (empty for soil): a resumed run rebuilds the same lists from them.
     pub list_origin: Vec<Vec3>,
+    pub first_dt: Real,
 }
 
 /// A scene in motion.
@@ -153,8 +162,17 @@ pub struct Solver {
     has_walls: bool,
     /// Slot of each particle id after the last sort.
     slot: Vec<usize>,
-    /// Equation of state of each body's particles (water scenes): Tait with the body density.
+    /// Equation of state of each body's particles (water scenes): Tait with the reference
+    /// density the body's particles carry (`RigidBody::pair_density`).
     body_eos: Vec<crate::physics::eos::Tait>,
+    /// Per body: whether it is interface-coupled; the slots of those bodies' particles after
+    /// the last sort, what the medium sees of them (stage 3b), and the force pass's scratch.
+    iface_body: Vec<bool>,
+    iface_slots: Vec<u32>,
+    iface_state: Vec<interface::InterfaceState>,
+    iface_own: Vec<(Vec3, u32)>,
+    /// The CFL step of the run's first step (s): the reference of [`DT_FLOOR`].
+    first_dt: Real,
 }
 
 impl Solver {
@@ -224,6 +242,16 @@ impl Solver {
             has_walls,
             slot: Vec::new(),
             body_eos: Vec::new(),
+            iface_body: scene
+                .bodies
+                .bodies
+                .iter()
+                .map(|b| b.variant.coupling == crate::rigid::variants::Coupling::Interface)
+                .collect(),
+            iface_slots: Vec::new(),
+            iface_state: Vec::new(),
+            iface_own: Vec::new(),
+            first_dt: 0.0,
             scene,
         };
         if let Medium::Water(w) = medium {
@@ -234,7 +262,7 @@ impl Solver {
                 .bodies
                 .iter()
                 .map(|b| crate::physics::eos::Tait {
-                    rho0: b.density,
+                    rho0: b.pair_density,
                     ..w.eos
                 })
                 .collect();
@@ -244,6 +272,7 @@ impl Solver {
             b.set_motion(&mut s.scene.particles, &s.slot, v, w);
         }
         s.walls();
+        s.interface();
         Ok(s)
     }
 
@@ -259,6 +288,7 @@ impl Solver {
                 .lists
                 .as_ref()
                 .map_or_else(Vec::new, |l| l.origin().to_vec()),
+            first_dt: self.first_dt,
         }
     }
 
@@ -296,6 +326,7 @@ impl Solver {
         self.last_dt = state.last_dt;
         self.amax = state.amax;
         self.rebuilds = state.rebuilds;
+        self.first_dt = state.first_dt;
         if let Some(mut lists) = self.lists.take() {
             // The particles were saved in the order of the sort that built the lists, by the
             // cells of `list_origin`: sorting by those cells again moves none of them, and the
@@ -324,6 +355,7 @@ impl Solver {
             self.lists = Some(lists);
         } else if !self.scene.bodies.is_empty() {
             self.slot = self.scene.particles.slots_by_id();
+            self.index_interface();
         }
         Ok(())
     }
@@ -419,6 +451,7 @@ impl Solver {
         }
         if !self.scene.bodies.is_empty() {
             self.scene.particles.fill_slots(&mut self.slot);
+            self.index_interface();
         }
     }
 
@@ -448,14 +481,15 @@ impl Solver {
         // Stage 1.
         let dt = {
             let p = &self.scene.particles;
-            let (kind, vel, rho) = (&p.kind, &p.vel, &p.rho);
+            let (kind, vel, rho, body, body_eos) =
+                (&p.kind, &p.vel, &p.rho, &p.body, &self.body_eos);
             let signal = match self.medium {
-                Medium::Water(w) => par_max(kind.len(), |i| {
-                    if kind[i] != Kind::Wall {
-                        w.eos.sound_speed(rho[i]) + vel[i].norm()
-                    } else {
-                        0.0
-                    }
+                Medium::Water(w) => par_max(kind.len(), |i| match kind[i] {
+                    Kind::Wall => 0.0,
+                    // A body particle's sound speed from its own equation of state, as the
+                    // force pass computes it.
+                    Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]) + vel[i].norm(),
+                    Kind::Medium => w.eos.sound_speed(rho[i]) + vel[i].norm(),
                 }),
                 Medium::Soil(s) => {
                     s.wave_speed
@@ -470,6 +504,11 @@ impl Solver {
             };
             timestep::cfl_dt(h, self.cfl, signal, self.amax)
         };
+        if self.first_dt == 0.0 {
+            self.first_dt = dt;
+        } else if dt < DT_FLOOR * self.first_dt {
+            return Err(self.dt_floor_blow_up(dt));
+        }
         self.last_dt = dt;
         let dt = dt.min(dt_max);
         // Stages 2 and 3. Without bodies nothing has moved since the lists were last checked,
@@ -478,6 +517,7 @@ impl Solver {
             self.sort_if_stale(false);
         }
         self.walls();
+        self.interface();
         // Stage 4.
         self.force_pass(dt);
         self.kick_drift(dt);
@@ -501,6 +541,55 @@ impl Solver {
             self.time,
         )
         .map(|_| dt)
+    }
+
+    /// The stop of a step whose CFL step `dt` fell below the floor: names the particle with the
+    /// fastest signal or the largest acceleration, whichever set the step.
+    fn dt_floor_blow_up(&self, dt: Real) -> BlowUp {
+        let p = &self.scene.particles;
+        let h = self.scene.kernel.h;
+        let signal = |i: usize| -> Real {
+            match (p.kind[i], self.medium) {
+                (Kind::Wall, _) => 0.0,
+                (Kind::Body, Medium::Water(_)) => {
+                    self.body_eos[p.body[i] as usize].sound_speed(p.rho[i]) + p.vel[i].norm()
+                }
+                (_, Medium::Water(w)) => w.eos.sound_speed(p.rho[i]) + p.vel[i].norm(),
+                (_, Medium::Soil(s)) => s.wave_speed + p.vel[i].norm(),
+            }
+        };
+        let argmax = |f: &dyn Fn(usize) -> Real| {
+            (0..p.len()).fold(0, |best, i| if f(i) > f(best) { i } else { best })
+        };
+        let (is, ia) = (argmax(&signal), argmax(&|i| self.acc[i].norm()));
+        let by_signal = self.cfl * h / signal(is).max(1e-12) <= dt * (1.0 + 1e-9);
+        let (i, what) = if by_signal {
+            (
+                is,
+                format!(
+                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({:.3e} s): stage 1, signal speed c + |v| = {:.4e} m/s (density {:.6e} kg/m³)",
+                    self.first_dt,
+                    signal(is),
+                    p.rho[is]
+                ),
+            )
+        } else {
+            (
+                ia,
+                format!(
+                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({:.3e} s): stage 1, acceleration {:.4e} m/s² of the last force pass",
+                    self.first_dt,
+                    self.acc[ia].norm()
+                ),
+            )
+        };
+        BlowUp {
+            step: self.steps,
+            time: self.time,
+            id: p.id[i],
+            pos: [p.pos[i].x, p.pos[i].y, p.pos[i].z],
+            what,
+        }
     }
 
     /// Stages 5 and 7: the rigid correction of the bodies whose variant corrects before

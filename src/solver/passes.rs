@@ -7,10 +7,12 @@ use super::{Medium, Solver};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{Neighbors, VerletLists};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
+use crate::physics::fluid_rates::{water_acceleration_over, ContinuityIn, MomentumIn, WaterPass};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
-use crate::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView};
+use crate::physics::soil::rates::{
+    soil_acceleration, soil_acceleration_over, soil_continuity, SoilView,
+};
 use crate::physics::walls_adami2012::WallSums;
 use crate::physics::Fields;
 use crate::scenario::build::{SoilModel, WaterModel};
@@ -254,6 +256,17 @@ impl Solver {
         });
     }
 
+    /// Exchanges the stress and density of the interface-coupled body particles with what the
+    /// medium sees of them (soil's force pass reads both from the particles' fields).
+    fn swap_interface_state(&mut self) {
+        let p = &mut self.scene.particles;
+        for (&i, st) in self.iface_slots.iter().zip(self.iface_state.iter_mut()) {
+            let i = i as usize;
+            std::mem::swap(&mut p.stress[i], &mut st.stress);
+            std::mem::swap(&mut p.rho[i], &mut st.rho);
+        }
+    }
+
     /// Stage 4's pass: accelerations of every medium and body particle (`dt`: the step they
     /// will be applied over, which bounds the Coulomb walls' friction).
     pub(super) fn force_pass(&mut self, dt: Real) {
@@ -292,12 +305,43 @@ impl Solver {
                     });
                     self.correction = corr;
                 }
+                if !self.iface_slots.is_empty() {
+                    // Interface-coupled bodies: the pairs with walls and other bodies with the
+                    // particles' own state first, then the medium's view of them in the records.
+                    let mut own = std::mem::take(&mut self.iface_own);
+                    own.resize(self.iface_slots.len(), (Vec3::zeros(), 0));
+                    let (pass, cells, records) =
+                        (self.water_pass(w), self.water_lists(), &self.momentum_in);
+                    let slots = &self.iface_slots;
+                    par_map(&mut own, |k| {
+                        let i = slots[k] as usize;
+                        water_acceleration_over(
+                            &pass,
+                            records,
+                            cells,
+                            i,
+                            |j| kind[j] != Kind::Medium && body[j] != body[i],
+                            Vec3::zeros(),
+                        )
+                    });
+                    self.iface_own = own;
+                    for (&i, st) in self.iface_slots.iter().zip(&self.iface_state) {
+                        let r = &mut self.momentum_in[i as usize];
+                        r.rho = st.rho;
+                        r.p_rho2 = st.pressure / (st.rho * st.rho);
+                        r.sound = w.eos.sound_speed(st.rho);
+                    }
+                }
                 let (pass, cells, records) =
                     (self.water_pass(w), self.water_lists(), &self.momentum_in);
                 let passes = self.passes;
+                let iface = &self.iface_body;
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     (*a, *n) = if records[i].wall > 0.0 {
                         (Vec3::zeros(), 0)
+                    } else if Self::is_interface(kind, body, iface, i) {
+                        let medium = |j: usize| kind[j] == Kind::Medium;
+                        water_acceleration_over(&pass, records, cells, i, medium, Vec3::zeros())
                     } else {
                         passes.acceleration(&pass, records, cells, i)
                     };
@@ -316,15 +360,60 @@ impl Solver {
                         }
                     });
                 }
+                let iface = !self.iface_slots.is_empty();
+                if iface {
+                    // Interface-coupled bodies: the pairs with walls and other bodies with the
+                    // particles' own stress; then, for the pass, the medium's view of them is
+                    // swapped into their fields (and back after it).
+                    let mut own = std::mem::take(&mut self.iface_own);
+                    own.resize(self.iface_slots.len(), (Vec3::zeros(), 0));
+                    let (view, cells, slots) =
+                        (self.soil_view(s, dt), &self.cells, &self.iface_slots);
+                    let (kind, body) = (view.f.kind, &self.scene.particles.body);
+                    par_map(&mut own, |k| {
+                        let i = slots[k] as usize;
+                        let (a, n) = soil_acceleration_over(&view, cells, i, |j| {
+                            kind[j] != Kind::Medium && body[j] != body[i]
+                        });
+                        (a - view.f.gravity, n)
+                    });
+                    self.iface_own = own;
+                    self.swap_interface_state();
+                    let p = &self.scene.particles;
+                    for &i in &self.iface_slots {
+                        let i = i as usize;
+                        if s.art_epsilon > 0.0 {
+                            self.art[i] = artificial_stress(&p.stress[i], p.rho[i], s.art_epsilon);
+                        }
+                    }
+                }
                 let (view, cells) = (self.soil_view(s, dt), &self.cells);
+                let (body, iface_body) = (&self.scene.particles.body, &self.iface_body);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
-                    (*a, *n) = if view.f.kind[i] != Kind::Wall {
-                        soil_acceleration(&view, cells, i)
-                    } else {
+                    let kind = view.f.kind;
+                    (*a, *n) = if kind[i] == Kind::Wall {
                         (Vec3::zeros(), 0)
+                    } else if Self::is_interface(kind, body, iface_body, i) {
+                        let (a, n) =
+                            soil_acceleration_over(&view, cells, i, |j| kind[j] == Kind::Medium);
+                        (a - view.f.gravity, n)
+                    } else {
+                        soil_acceleration(&view, cells, i)
                     };
                 });
+                if iface {
+                    self.swap_interface_state();
+                }
             }
+        }
+        // An interface-coupled body particle gathered the force on its fluid-equivalent mass:
+        // its acceleration with the body's real mass.
+        let gravity = self.scene.gravity;
+        for (&i, &(a_own, n_own)) in self.iface_slots.iter().zip(&self.iface_own) {
+            let i = i as usize;
+            let b = &self.scene.bodies.bodies[self.scene.particles.body[i] as usize];
+            acc[i] = (acc[i] + a_own) / b.mass_ratio() + gravity;
+            pairs[i] += n_own;
         }
         self.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
         self.amax = par_max(acc.len(), |i| acc[i].norm());

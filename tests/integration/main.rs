@@ -2,6 +2,7 @@
 mod bad_input;
 mod baselines;
 mod bench_checks;
+mod body_coupling;
 mod common;
 mod conservation;
 mod determinism;

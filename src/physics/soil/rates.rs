@@ -38,6 +38,18 @@ pub struct SoilView<'a> {
 /// Momentum of soil particle `i`, and its in-support neighbour count.
 #[inline]
 pub fn soil_acceleration(v: &SoilView, cells: &impl Neighbors, i: usize) -> (Vec3, u32) {
+    soil_acceleration_over(v, cells, i, |_| true)
+}
+
+/// [`soil_acceleration`] over the neighbours `j` with `keep(j)` only (the interface coupling
+/// of bodies sums its pairs with the medium and the others apart); gravity included.
+#[inline]
+pub fn soil_acceleration_over(
+    v: &SoilView,
+    cells: &impl Neighbors,
+    i: usize,
+    keep: impl Fn(usize) -> bool,
+) -> (Vec3, u32) {
     let s = &v.soil;
     let h = v.f.kernel.h;
     let (vi, rhoi) = (v.f.vel[i], v.f.rho[i]);
@@ -49,6 +61,9 @@ pub fn soil_acceleration(v: &SoilView, cells: &impl Neighbors, i: usize) -> (Vec
     let mut walls = CoulombWall::default();
     let mut pairs = 0u32;
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
+        if !keep(j) {
+            return;
+        }
         pairs += 1;
         let rhoj = v.f.rho[j];
         // One division, not nine: σ_j / ρ_j² as σ_j (1/ρ_j²).
