@@ -3,6 +3,7 @@
 pub mod body;
 pub mod dam_break;
 pub mod energy;
+pub mod floating;
 pub mod geometry;
 pub mod hydrostatic;
 pub mod reference;
@@ -67,6 +68,11 @@ fn named(spec: &[schema::Observer], scene: &Scene) -> Vec<Box<dyn Observer>> {
                 schema::Observer::SoilColumn { block } => Box::new(soil_column::SoilColumn::new(
                     scene,
                     scene.block(block).expect("validated"),
+                )),
+                schema::Observer::Floating { block, body } => Box::new(floating::Floating::new(
+                    scene,
+                    scene.block(block).expect("validated"),
+                    body,
                 )),
                 schema::Observer::DamBreak { block } => Box::new(dam_break::DamBreak::new(
                     scene,

@@ -340,6 +340,14 @@ pub enum Observer {
         #[serde(default = "default_collapse_reference")]
         reference: String,
     },
+    /// A body floating in a water block: equilibrium draft against Archimedes (with the fall
+    /// of the water level as the body emerges), first peak and heave period.
+    Floating {
+        /// The water block (its x-z extent is the tank's).
+        block: String,
+        /// The floating body.
+        body: String,
+    },
     /// Dam-break surge front and residual height against Martin & Moyce (1952).
     DamBreak {
         /// The released column: its x-width is `a`, its back face the back wall.

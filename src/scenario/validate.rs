@@ -94,6 +94,14 @@ impl Scenario {
                 Observer::HydrostaticPressure { block }
                 | Observer::DamBreak { block }
                 | Observer::SoilColumn { block } => block,
+                Observer::Floating { block, body } => {
+                    if !self.bodies.iter().any(|b| &b.name == body) {
+                        return Err(format!(
+                            "key `observers[{k}].body` = \"{body}\": no body of that name"
+                        ));
+                    }
+                    block
+                }
                 Observer::SoilCollapse { block, reference } => {
                     if reference != "bui2008" && reference != "none" {
                         return Err(format!("key `observers[{k}].reference` = \"{reference}\": must be \"bui2008\" or \"none\""));

@@ -1,0 +1,154 @@
+//! A body floating in a water block: where it comes to rest against Archimedes, how high it
+//! first rises and how it heaves.
+//!
+//! Archimedes with the fall of the water level: the tank's inner area `A` (the block's x-z
+//! extent) holds the water volume `V_w = M_w / ρ_w`; a box of horizontal area `A_b`, height
+//! `h_b` and density `ρ_b` floats with the submerged volume `V_s = (ρ_b/ρ_w) A_b h_b`, the
+//! level is then `H = (V_w + V_s) / A` and the draft `d = V_s / A_b`. The measured draft is
+//! `H` minus the body's bottom (its centre, averaged over the last fifth of the run, minus
+//! `h_b / 2`).
+
+use super::Observer;
+use crate::io::summary::Metric;
+use crate::io::timeseries::TimeSeries;
+use crate::math::Real;
+use crate::particles::Kind;
+use crate::scenario::build::{BlockInfo, Scene};
+use crate::solver::Solver;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+pub struct Floating {
+    name: String,
+    /// Initial centre height, height and horizontal area of the body (m, m, m²).
+    centre0_y: Real,
+    height: Real,
+    area: Real,
+    /// Body and water density (kg/m³), the tank's area (m²) and the water's volume (m³).
+    rho_body: Real,
+    rho_water: Real,
+    tank_area: Real,
+    water_volume: Real,
+}
+
+impl Floating {
+    pub fn new(scene: &Scene, block: &BlockInfo, body: &str) -> Self {
+        let index = scene
+            .bodies
+            .bodies
+            .iter()
+            .position(|b| b.name == body)
+            .expect("validated");
+        let b = &scene.bodies.bodies[index];
+        let dx = scene.dx;
+        let (lo, hi) = b
+            .r_ref
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), r| {
+                (l.min(r.y), h.max(r.y))
+            });
+        let height = hi - lo + dx;
+        let volume = b.ids.len() as Real * dx * dx * dx;
+        let rho_water = scene.water.map(|w| w.eos.rho0).unwrap_or(1000.0);
+        let p = &scene.particles;
+        let water_mass: Real = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == block.material)
+            .map(|i| p.mass[i])
+            .sum();
+        Self {
+            name: b.name.clone(),
+            centre0_y: b.centre0.y,
+            height,
+            area: volume / height,
+            rho_body: b.density,
+            rho_water,
+            tank_area: (block.max.x - block.min.x) * (block.max.z - block.min.z),
+            water_volume: water_mass / rho_water,
+        }
+    }
+}
+
+impl Observer for Floating {
+    fn columns(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    fn record(&self, _: &Solver) -> Vec<f64> {
+        Vec::new()
+    }
+
+    fn finish(
+        &self,
+        series: &TimeSeries,
+        _: &Solver,
+        _: Option<&Path>,
+    ) -> Result<BTreeMap<String, Metric>, String> {
+        let t = series.column("time_s").unwrap_or_default();
+        let y: Vec<Real> = series
+            .column(&format!("{}_dy_m", self.name))
+            .unwrap_or_default()
+            .iter()
+            .map(|d| self.centre0_y + d)
+            .collect();
+        let submerged = self.rho_body / self.rho_water * self.area * self.height;
+        let level = (self.water_volume + submerged) / self.tank_area;
+        let draft = submerged / self.area;
+        let end = t.last().copied().unwrap_or(0.0);
+        let tail: Vec<Real> = t
+            .iter()
+            .zip(&y)
+            .filter(|(&ti, _)| ti >= 0.8 * end)
+            .map(|(_, &yi)| yi)
+            .collect();
+        let rest = tail.iter().sum::<Real>() / tail.len().max(1) as Real;
+        let measured = level - (rest - 0.5 * self.height);
+        // The first local maximum of the centre's height.
+        let peak = (1..y.len().saturating_sub(1)).find(|&k| y[k] >= y[k - 1] && y[k] > y[k + 1]);
+        let (peak_y, peak_t) = peak.map_or((Real::NAN, Real::NAN), |k| (y[k], t[k]));
+        // Upward crossings of the rest height after the first peak.
+        let from = peak.unwrap_or(y.len());
+        let ups: Vec<Real> = (from.max(1)..y.len())
+            .filter(|&k| y[k - 1] < rest && y[k] >= rest)
+            .map(|k| t[k - 1] + (t[k] - t[k - 1]) * (rest - y[k - 1]) / (y[k] - y[k - 1]))
+            .collect();
+        let period = if ups.len() >= 2 {
+            (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as Real
+        } else {
+            Real::NAN
+        };
+        let key = |k: &str| format!("{}_{}", self.name, k);
+        let mut m = BTreeMap::new();
+        m.insert(key("draft"), Metric::new(measured, "m", "equilibrium draft: Archimedes' water level minus the body's bottom, its centre averaged over the last fifth of the run"));
+        m.insert(
+            key("draft_archimedes"),
+            Metric::new(
+                draft,
+                "m",
+                "Archimedes' draft (rho_body / rho_water x height)",
+            ),
+        );
+        m.insert(
+            key("draft_rel_error"),
+            Metric::new(
+                (measured - draft) / draft,
+                "-",
+                "relative error of the equilibrium draft",
+            ),
+        );
+        m.insert(key("water_level"), Metric::new(level, "m", "Archimedes' water level with the body floating (the level falls as the body emerges)"));
+        m.insert(
+            key("first_peak"),
+            Metric::new(
+                peak_y,
+                "m",
+                "height of the body's centre at its first maximum",
+            ),
+        );
+        m.insert(
+            key("first_peak_time"),
+            Metric::new(peak_t, "s", "time of that maximum"),
+        );
+        m.insert(key("heave_period"), Metric::new(period, "s", "mean interval between upward crossings of the rest height after the first peak (NaN: fewer than two)"));
+        Ok(m)
+    }
+}
