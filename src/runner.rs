@@ -240,6 +240,14 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
         "particles_medium".into(),
         Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"),
     );
+    metrics.insert(
+        "medium_left_out".into(),
+        Metric::new(
+            solver.scene.medium_left_out as f64,
+            "-",
+            "block sites left empty because they lie within half a spacing of a body's box",
+        ),
+    );
     let summary = summarize(loaded, &solver, metrics, status, wall);
     if let Some(dir) = out {
         write_summary(dir, &summary)?;

@@ -38,6 +38,7 @@ name = "box"
 center = [0.075, 0.055, 0.02]
 size = [0.06, 0.03, 0.04]
 density = 1000.0
+variant = "recommended"
 held = true
 [[walls]]
 min = [0.0, 0.0, 0.0]
@@ -80,8 +81,13 @@ fn a_body_held_in_water_feels_archimedes_force_whatever_its_density() {
             (f - 1.0).abs() < 0.01,
             "body/water {ratio}: force {f} x Archimedes'"
         );
-        // The body's own density enters only its rigid motion, which a held body has none of.
-        assert_eq!(*first.get_or_insert(f), f, "body/water {ratio}");
+        // The body's own density enters only its rigid motion, which a held body has none of
+        // (and the round-off of the force's sum).
+        let f0 = *first.get_or_insert(f);
+        assert!(
+            (f - f0).abs() < 1e-9,
+            "body/water {ratio}: {f} against {f0}"
+        );
     }
 }
 
@@ -144,7 +150,8 @@ fn a_body_held_in_geostatic_soil_feels_the_weight_of_the_soil_it_displaces() {
             (f - 1.0).abs() < 0.05,
             "body/soil {ratio}: force {f} x the soil's weight"
         );
-        assert_eq!(*first.get_or_insert(f), f, "body/soil {ratio}");
+        let f0 = *first.get_or_insert(f);
+        assert!((f - f0).abs() < 1e-9, "body/soil {ratio}: {f} against {f0}");
     }
 }
 
