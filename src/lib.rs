@@ -1,6 +1,6 @@
 //! sphpms: weakly compressible SPH for water and for elastic-plastic soil, with rigid
 //! bodies by the PMS model, wrapped in a scenario runner that measures what the seed study
-//! (PMS sinking of a resting body) needs. See README.md for the pipeline and the file formats.
+//! (PMS sinking of a resting body) needs. See docs/method.md and docs/usage.md for the pipeline and the file formats.
 /// `println!` that ignores a closed stdout (`sphpms list | head -1`): the run goes on and
 /// writes its files instead of panicking.
 #[macro_export]

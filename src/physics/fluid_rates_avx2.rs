@@ -10,7 +10,7 @@
 //! threads (but differ by round-off from a machine without AVX2).
 //!
 //! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
-//! take one vector instruction where the scalar passes take four (README, Performance).
+//! take one vector instruction where the scalar passes take four (docs/performance.md).
 
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::math::{Real, Vec3};

@@ -36,7 +36,7 @@ pub fn body_spacing(paper: bool) -> f64 {
 }
 
 /// Fig. 2 and 3: the impacts (recommended variant: `paper` stops before the body comes to
-/// rest, see README; its x = 1.2 m run is drawn for comparison).
+/// rest, see docs/validation.md; its x = 1.2 m run is drawn for comparison).
 pub fn impacts(paper: bool) -> Vec<RunSpec> {
     let dx = body_spacing(paper);
     let mut v = Vec::new();

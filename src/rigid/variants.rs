@@ -19,7 +19,7 @@
 //! medium's pressure or stress extrapolated onto them (`solver::interface`), and moves the body
 //! with its real mass.
 //!
-//! `recommended` combines the ideas that the measurements (README, "PMS variants") show remove
+//! `recommended` combines the ideas that the measurements (docs/validation.md, "PMS variants") show remove
 //! the drift and give the medium's force independent of the density ratio, while keeping the
 //! seed's provisional-particle coupling.
 

@@ -480,28 +480,7 @@ impl Solver {
         }
         // Stage 1.
         let dt = {
-            let p = &self.scene.particles;
-            let (kind, vel, rho, body, body_eos) =
-                (&p.kind, &p.vel, &p.rho, &p.body, &self.body_eos);
-            let signal = match self.medium {
-                Medium::Water(w) => par_max(kind.len(), |i| match kind[i] {
-                    Kind::Wall => 0.0,
-                    // A body particle's sound speed from its own equation of state, as the
-                    // force pass computes it.
-                    Kind::Body => body_eos[body[i] as usize].sound_speed(rho[i]) + vel[i].norm(),
-                    Kind::Medium => w.eos.sound_speed(rho[i]) + vel[i].norm(),
-                }),
-                Medium::Soil(s) => {
-                    s.wave_speed
-                        + par_max(kind.len(), |i| {
-                            if kind[i] != Kind::Wall {
-                                vel[i].norm()
-                            } else {
-                                0.0
-                            }
-                        })
-                }
-            };
+            let signal = par_max(self.scene.particles.len(), |i| self.signal_speed(i));
             timestep::cfl_dt(h, self.cfl, signal, self.amax)
         };
         if self.first_dt == 0.0 {
@@ -543,21 +522,27 @@ impl Solver {
         .map(|_| dt)
     }
 
+    /// Signal speed `c + |v|` of particle `i` for the CFL step (m/s; 0 for a wall). A body
+    /// particle's sound speed comes from its own equation of state, as the force pass's does.
+    #[inline]
+    fn signal_speed(&self, i: usize) -> Real {
+        let p = &self.scene.particles;
+        match (p.kind[i], self.medium) {
+            (Kind::Wall, _) => 0.0,
+            (Kind::Body, Medium::Water(_)) => {
+                self.body_eos[p.body[i] as usize].sound_speed(p.rho[i]) + p.vel[i].norm()
+            }
+            (_, Medium::Water(w)) => w.eos.sound_speed(p.rho[i]) + p.vel[i].norm(),
+            (_, Medium::Soil(s)) => s.wave_speed + p.vel[i].norm(),
+        }
+    }
+
     /// The stop of a step whose CFL step `dt` fell below the floor: names the particle with the
     /// fastest signal or the largest acceleration, whichever set the step.
     fn dt_floor_blow_up(&self, dt: Real) -> BlowUp {
         let p = &self.scene.particles;
         let h = self.scene.kernel.h;
-        let signal = |i: usize| -> Real {
-            match (p.kind[i], self.medium) {
-                (Kind::Wall, _) => 0.0,
-                (Kind::Body, Medium::Water(_)) => {
-                    self.body_eos[p.body[i] as usize].sound_speed(p.rho[i]) + p.vel[i].norm()
-                }
-                (_, Medium::Water(w)) => w.eos.sound_speed(p.rho[i]) + p.vel[i].norm(),
-                (_, Medium::Soil(s)) => s.wave_speed + p.vel[i].norm(),
-            }
-        };
+        let signal = |i: usize| self.signal_speed(i);
         let argmax = |f: &dyn Fn(usize) -> Real| {
             (0..p.len()).fold(0, |best, i| if f(i) > f(best) { i } else { best })
         };

@@ -7,7 +7,7 @@ use sphpms::solver::Solver;
 /// Water at rest in a tank 0.15 m wide, 0.1 m deep (a slab periodic across z, Δd 5 mm, h =
 /// 1.5 Δd); a box of 60 x 30 mm with its centre 45 mm under the surface. At the seed's h =
 /// 1.2 Δd the same box feels 0.977 of Archimedes' force at Δd 5 mm and 1.010 at 2.5 mm (the
-/// plain kernel sums' bias on a cubic lattice, README "PMS variants").
+/// plain kernel sums' bias on a cubic lattice, docs/validation.md, "PMS variants").
 const WATER_TANK: &str = r#"
 name = "held-box-water"
 description = "a box held at rest in hydrostatic water"
@@ -194,7 +194,7 @@ fn light_and_dense_bodies_rest_on_the_floor_at_the_default_time_step() {
             "density {density}: {steps} steps"
         );
         // On the floor: neither through it nor lifted off. (The dense body still bounces on its
-        // contact by about ±1 cm at 1 s; README, "PMS variants".)
+        // contact by about ±1 cm at 1 s; docs/validation.md, "PMS variants".)
         assert!(
             dy.abs() < 0.25 * dx,
             "density {density}: dy {dy} m, |V| {v} m/s"

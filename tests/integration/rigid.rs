@@ -167,31 +167,23 @@ velocity = [-1.0, 0.0, 0.0]
     }
 }
 
-/// A box with three different sides (0.4 x 0.25 x 0.1 m, Δd 5 cm), free in an empty domain.
-const TUMBLER: &str = r#"
-name = "tumbler"
-description = "a box with three different sides, tumbling in vacuum"
-gravity = [0.0, -9.81, 0.0]
-[numerics]
-spacing = 0.05
-end_time = 1.0
-output_interval = 0.1
-[domain]
-min = [-2.0, -4.0, -2.0]
-max = [3.0, 3.0, 2.0]
-[[materials]]
-model = "water"
-name = "pms-fluid"
-density = 1000.0
-sound_speed = 20.0
-[[bodies]]
-name = "b"
-center = [0.0, 0.0, 0.0]
-size = [0.4, 0.25, 0.1]
-density = 1000.0
-velocity = [1.0, 2.0, 0.5]
-angular_velocity = [1.0, 2.0, 3.0]
-"#;
+/// The free body of [`FREE_BODY`] made a box with three different sides (0.4 x 0.25 x 0.1 m),
+/// spun about a non-principal axis for 1 s, and its variant.
+fn tumbler(variant: &str, more: &[&str]) -> Vec<String> {
+    let mut sets: Vec<String> = [
+        "bodies.0.size=[0.4,0.25,0.1]",
+        "bodies.0.angular_velocity=[1.0,2.0,3.0]",
+        "numerics.end_time=1.0",
+        "domain.min=[-2.0,-4.0,-2.0]",
+        "domain.max=[3.0,3.0,2.0]",
+    ]
+    .iter()
+    .chain(more)
+    .map(|s| s.to_string())
+    .collect();
+    sets.push(format!("variant={variant}"));
+    sets
+}
 
 /// Momentum, angular momentum about the mass centre and rotational kinetic energy of a body,
 /// from its particles' positions and velocities.
@@ -227,8 +219,7 @@ fn exact_rotation_variants() -> Vec<&'static str> {
 #[test]
 fn a_tumbling_box_keeps_its_angular_momentum_and_energy() {
     for variant in exact_rotation_variants() {
-        let (sc, _) =
-            scenario::load_str(TUMBLER, "tumbler", &[format!("variant={variant}")]).unwrap();
+        let (sc, _) = scenario::load_str(FREE_BODY, "tumbler", &tumbler(variant, &[])).unwrap();
         let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
         let (p0, l0, e0) = particle_momenta(&s);
         let mass = s.scene.bodies.bodies[0].total_mass;
@@ -282,15 +273,14 @@ fn an_intermediate_axis_spin_flips_with_the_analytic_period() {
     // Spin about the intermediate axis (y: moments about x, y, z grow as 0.0725, 0.17, 0.2225
     // times m) with a small perturbation about the others, no gravity.
     let sets = [
-        "gravity=[0.0,0.0,0.0]".to_string(),
-        "bodies.0.velocity=[0.0,0.0,0.0]".to_string(),
-        "bodies.0.angular_velocity=[0.1,4.0,0.1]".to_string(),
-        "numerics.end_time=40.0".to_string(),
+        "gravity=[0.0,0.0,0.0]",
+        "bodies.0.velocity=[0.0,0.0,0.0]",
+        "bodies.0.angular_velocity=[0.1,4.0,0.1]",
+        "numerics.end_time=40.0",
     ];
     for variant in exact_rotation_variants() {
-        let mut sets = sets.to_vec();
-        sets.push(format!("variant={variant}"));
-        let (sc, _) = scenario::load_str(TUMBLER, "tumbler", &sets).unwrap();
+        let sets = tumbler(variant, &sets);
+        let (sc, _) = scenario::load_str(FREE_BODY, "tumbler", &sets).unwrap();
         let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
         let b = &s.scene.bodies.bodies[0];
         let inertia = b.inertia_ref;
