@@ -68,6 +68,32 @@ impl Floating {
     }
 }
 
+impl Floating {
+    /// The water's surface at the end away from the body (m): see the metric's description.
+    fn surface(&self, s: &Solver) -> Real {
+        let p = &s.scene.particles;
+        let dx = s.scene.dx;
+        let b = s
+            .scene
+            .bodies
+            .bodies
+            .iter()
+            .find(|b| b.name == self.name)
+            .expect("built");
+        // The body's width along x.
+        let reach = b.r_ref.iter().map(|r| r.x.abs()).fold(0.0, Real::max) * 2.0 + dx;
+        let mut top: BTreeMap<i64, Real> = BTreeMap::new();
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Medium && (p.pos[i].x - b.centre.x).abs() > reach {
+                let col = (p.pos[i].x / dx).floor() as i64;
+                let y = top.entry(col).or_insert(Real::NEG_INFINITY);
+                *y = y.max(p.pos[i].y);
+            }
+        }
+        top.values().sum::<Real>() / top.len().max(1) as Real + 0.5 * dx
+    }
+}
+
 impl Observer for Floating {
     fn columns(&self) -> Vec<String> {
         Vec::new()
@@ -80,7 +106,7 @@ impl Observer for Floating {
     fn finish(
         &self,
         series: &TimeSeries,
-        _: &Solver,
+        s: &Solver,
         _: Option<&Path>,
     ) -> Result<BTreeMap<String, Metric>, String> {
         let t = series.column("time_s").unwrap_or_default();
@@ -116,6 +142,7 @@ impl Observer for Floating {
         } else {
             Real::NAN
         };
+        let surface = self.surface(s);
         let key = |k: &str| format!("{}_{}", self.name, k);
         let mut m = BTreeMap::new();
         m.insert(key("draft"), Metric::new(measured, "m", "equilibrium draft: Archimedes' water level minus the body's bottom, its centre averaged over the last fifth of the run"));
@@ -136,6 +163,15 @@ impl Observer for Floating {
             ),
         );
         m.insert(key("water_level"), Metric::new(level, "m", "Archimedes' water level with the body floating (the level falls as the body emerges)"));
+        m.insert(key("water_level_measured"), Metric::new(surface, "m", "water level at the end, away from the body: the mean over x-columns of one spacing, farther than the body's width from its centre, of the highest medium particle plus half a spacing"));
+        m.insert(
+            key("draft_from_measured_level"),
+            Metric::new(
+                surface - (rest - 0.5 * self.height),
+                "m",
+                "the measured water level minus the body's bottom at rest",
+            ),
+        );
         m.insert(
             key("first_peak"),
             Metric::new(

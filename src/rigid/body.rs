@@ -26,8 +26,6 @@ pub struct BodyState {
     pub orientation: UnitQuaternion<Real>,
     pub contact_force: Vec3,
     pub angular_momentum: Vec3,
-    pub acceleration: Vec3,
-    pub angular_acceleration: Vec3,
 }
 
 /// A rigid body: its particles (by id), reference shape and rigid state.
@@ -62,10 +60,6 @@ pub struct RigidBody {
     pub held: bool,
     /// Angular momentum about the centre, world frame (kg m²/s).
     pub angular_momentum: Vec3,
-    /// Linear and angular acceleration of the last step (m/s², rad/s²): the interface coupling
-    /// extrapolates the medium's pressure with them (`Bodies::particle_acceleration`).
-    pub acceleration: Vec3,
-    pub angular_acceleration: Vec3,
     x_start: Vec<Vec3>,
 }
 
@@ -119,8 +113,6 @@ impl RigidBody {
             contact_force: Vec3::zeros(),
             held: false,
             angular_momentum: Vec3::zeros(),
-            acceleration: Vec3::zeros(),
-            angular_acceleration: Vec3::zeros(),
         }
     }
 
@@ -159,8 +151,6 @@ impl RigidBody {
             orientation: self.orientation,
             contact_force: self.contact_force,
             angular_momentum: self.angular_momentum,
-            acceleration: self.acceleration,
-            angular_acceleration: self.angular_acceleration,
         }
     }
 
@@ -171,8 +161,6 @@ impl RigidBody {
         self.orientation = s.orientation;
         self.contact_force = s.contact_force;
         self.angular_momentum = s.angular_momentum;
-        self.acceleration = s.acceleration;
-        self.angular_acceleration = s.angular_acceleration;
     }
 
     /// Sets a rigid initial motion on the body's particles.
@@ -191,15 +179,6 @@ impl RigidBody {
         for (k, &id) in self.ids.iter().enumerate() {
             self.x_start[k] = p.pos[slot[id as usize]];
         }
-    }
-
-    /// Rigid acceleration (m/s²) of a body point at `x`, from the last step's motion:
-    /// `A + α × r + ω × (ω × r)`, `r = x - X`.
-    pub fn point_acceleration(&self, x: &Vec3) -> Vec3 {
-        let r = x - self.centre;
-        self.acceleration
-            + self.angular_acceleration.cross(&r)
-            + self.omega.cross(&self.omega.cross(&r))
     }
 
     /// Replaces the provisional motion `x̂, v̂` of the particles by a rigid one (`acc`: the
@@ -226,7 +205,6 @@ impl RigidBody {
         self.contact_force = force - gravity * self.total_mass;
         let v = self.variant;
         let exact = v.force_based || v.rotation == Rotation::Exact;
-        let (velocity0, omega0) = (self.velocity, self.omega);
         let (x1, vel) = if self.held {
             self.angular_momentum = Vec3::zeros();
             self.omega = Vec3::zeros();
@@ -291,8 +269,6 @@ impl RigidBody {
         if exact && !self.held {
             (self.orientation, self.omega) = self.rotate(&self.angular_momentum, dt);
         }
-        self.acceleration = (vel - velocity0) / dt;
-        self.angular_acceleration = (self.omega - omega0) / dt;
         let rot = quaternion::matrix(&self.orientation);
         for (k, &s) in slots.iter().enumerate() {
             if exact {

@@ -48,7 +48,7 @@ pub enum Coupling {
     Seed,
     /// Fluid-equivalent particles (mass `ρ_m Δd³` of the medium's reference density `ρ_m`);
     /// towards the medium they carry the medium's state extrapolated onto them (Adami et al.
-    /// 2012, eqs. 22-23, with the particle's rigid acceleration), towards walls and other
+    /// 2012, eqs. 22-23), towards walls and other
     /// bodies their own compression; the rigid motion uses the body's real mass.
     Interface,
 }

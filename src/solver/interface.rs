@@ -2,12 +2,18 @@
 //! (`rigid::variants::Coupling::Interface`).
 //!
 //! Each such body particle `b` takes the medium's pressure (water) or stress (soil)
-//! extrapolated from its medium neighbours `f` as a moving Adami wall (Adami, Hu, Adams 2012,
-//! J. Comput. Phys. 231, 7057-7075, eqs. 22-23, with the wall's acceleration `a_b`, here the
-//! particle's rigid acceleration of the last step):
-//! `p_b = (Σ_f p_f W_bf + (g - a_b)·Σ_f ρ_f (x_b - x_f) W_bf) / Σ_f W_bf`, density from the
-//! water's equation of state at `p_b`; for soil `σ_b = (Σ_f σ_f W_bf - I (g - a_b)·Σ_f ρ_f
-//! (x_b - x_f) W_bf) / Σ_f W_bf` at the soil's reference density. Like a wall, a body never
+//! extrapolated from its medium neighbours `f` as an Adami wall (Adami, Hu, Adams 2012,
+//! J. Comput. Phys. 231, 7057-7075, eqs. 22-23):
+//! `p_b = (Σ_f p_f W_bf + g·Σ_f ρ_f (x_b - x_f) W_bf) / Σ_f W_bf`, density from the water's
+//! equation of state at `p_b`; for soil `σ_b = (Σ_f σ_f W_bf - I g·Σ_f ρ_f (x_b - x_f) W_bf)
+//! / Σ_f W_bf` at the soil's reference density. Adami's moving wall adds its acceleration,
+//! `g - a_b`; a body's acceleration is known only from the last step, and that lagged term
+//! feeds the body's motion back into the pressure that drives it — an explicit added-mass
+//! coupling, unstable for a body lighter than the medium it moves (Causin, Gerbeau, Nobile
+//! 2005, Comput. Methods Appl. Mech. Eng. 194, 4506-4527). Measured with it: in `impact-x0` a sand
+//! grain was thrown out of the domain at 1.58 s, and the floating box's roll grew faster.
+//! Without it the pressure near an accelerating body is off by about `ρ a Δd`, which the
+//! medium's own compression against the body corrects. Like a wall, a body never
 //! pulls the medium (tension is cut to zero). The pressure is then continuous across the
 //! interface, so the pair sums over a body's surface give `-∮ p n dA` whatever the body's own
 //! density: a body at rest in a hydrostatic medium feels `ρ_m g V`.
@@ -20,7 +26,7 @@
 
 use super::parallel::par_map;
 use super::{Medium, Solver};
-use crate::math::{Mat3, Real, Vec3};
+use crate::math::{Mat3, Real};
 use crate::neighbors::Neighbors;
 use crate::particles::Kind;
 use crate::physics::walls_adami2012::WallSums;
@@ -71,16 +77,9 @@ impl Solver {
     fn interface_states(&self, cells: &impl Neighbors, out: &mut [InterfaceState]) {
         let p = &self.scene.particles;
         let (kernel, gravity, medium) = (self.scene.kernel, self.scene.gravity, self.medium);
-        let (kind, pos, vel, rho, pr, stress, body) = (
-            &p.kind,
-            &p.pos,
-            &p.vel,
-            &p.rho,
-            &p.pressure,
-            &p.stress,
-            &p.body,
-        );
-        let (slots, bodies) = (&self.iface_slots, &self.scene.bodies.bodies);
+        let (kind, pos, vel, rho, pr, stress) =
+            (&p.kind, &p.pos, &p.vel, &p.rho, &p.pressure, &p.stress);
+        let slots = &self.iface_slots;
         par_map(out, |k| {
             let i = slots[k] as usize;
             let mut s = WallSums::default();
@@ -93,10 +92,9 @@ impl Solver {
                     }
                 }
             });
-            let g_eff: Vec3 = gravity - bodies[body[i] as usize].point_acceleration(&pos[i]);
             match medium {
                 Medium::Water(w) => {
-                    let pressure = s.pressure(&g_eff);
+                    let pressure = s.pressure(&gravity);
                     InterfaceState {
                         pressure,
                         rho: w.eos.density(pressure),
@@ -104,7 +102,7 @@ impl Solver {
                     }
                 }
                 Medium::Soil(m) => {
-                    let stress = s.stress(&g_eff);
+                    let stress = s.stress(&gravity);
                     InterfaceState {
                         pressure: -stress.trace() / 3.0,
                         rho: m.rho0,

@@ -201,3 +201,68 @@ fn light_and_dense_bodies_rest_on_the_floor_at_the_default_time_step() {
         );
     }
 }
+
+/// A body placed inside a block takes the place of the medium: no medium particle inside its
+/// box, and the sites left out (within half a spacing of the box) are counted.
+#[test]
+fn a_body_inside_a_block_leaves_no_medium_in_its_box() {
+    let path = crate::common::scenario_path("floating-box");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (sc, _) = scenario::load_str(&text, "floating-box", &[]).unwrap();
+    let scene = Scene::build(&sc).unwrap();
+    let b = &sc.bodies[0];
+    let p = &scene.particles;
+    let medium: Vec<usize> = (0..p.len())
+        .filter(|&i| p.kind[i] == sphpms::particles::Kind::Medium)
+        .collect();
+    let inside = medium
+        .iter()
+        .filter(|&&i| (0..3).all(|a| (p.pos[i][a] - b.center[a]).abs() < 0.5 * b.size[a]))
+        .count();
+    assert_eq!(inside, 0, "medium particles inside the body's box");
+    // The block's lattice holds 40 x 20 x 8 sites; the body's box covers 10 x 5 x 8 of them.
+    assert_eq!(scene.medium_left_out, 400);
+    assert_eq!(medium.len(), 40 * 20 * 8 - 400);
+    assert_eq!(scene.bodies.bodies[0].ids.len(), 400);
+}
+
+#[test]
+fn a_body_in_a_wall_is_an_error_naming_both() {
+    let path = crate::common::scenario_path("floating-box");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let err = scenario::load_str(
+        &text,
+        "floating-box",
+        &["bodies.0.center=[0.2,0.0,0.04]".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("\"box\"") && err.contains("walls[0]") && err.contains("-y"),
+        "{err}"
+    );
+}
+
+/// A particle whose sound speed runs away sets a time step far below the first: the run
+/// stops and names it, instead of crawling on.
+#[test]
+fn a_time_step_below_the_floor_stops_the_run_naming_the_particle() {
+    let path = crate::common::scenario_path("floating-box");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (sc, _) = scenario::load_str(&text, "floating-box", &[]).unwrap();
+    let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+    s.step(1.0).unwrap();
+    // Tait: c = c0 (ρ/ρ0)^3, so ten times the density is a thousand times the sound speed.
+    let k = (0..s.scene.particles.len())
+        .find(|&i| s.scene.particles.kind[i] == sphpms::particles::Kind::Medium)
+        .unwrap();
+    s.scene.particles.rho[k] *= 11.0;
+    let id = s.scene.particles.id[k];
+    let stop = s.step(1.0).unwrap_err();
+    assert_eq!(stop.id, id);
+    assert!(
+        stop.what.contains("below") && stop.what.contains("signal speed"),
+        "{}",
+        stop.what
+    );
+}

@@ -4,13 +4,19 @@ use crate::common::{scenario_path, temp_dir};
 use sphpms::runner::{run, RunOptions};
 use sphpms::scenario;
 
-fn run_on(name: &str, end: &str, threads: usize) -> std::path::PathBuf {
-    let sets = vec![
+fn run_on(name: &str, end: &str, extra: &[&str], threads: usize) -> std::path::PathBuf {
+    let mut sets = vec![
         format!("numerics.end_time={end}"),
         "numerics.output_interval=0.001".to_string(),
     ];
+    sets.extend(extra.iter().map(|s| s.to_string()));
     let loaded = scenario::load(&scenario_path(name), &sets).unwrap();
-    let out = temp_dir(&format!("det-{name}-{threads}"));
+    let tag: String = extra
+        .concat()
+        .chars()
+        .filter(char::is_ascii_alphanumeric)
+        .collect();
+    let out = temp_dir(&format!("det-{name}-{tag}-{threads}"));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -29,9 +35,9 @@ fn run_on(name: &str, end: &str, threads: usize) -> std::path::PathBuf {
     out
 }
 
-fn compare(name: &str, end: &str) {
-    let a = run_on(name, end, 1);
-    let b = run_on(name, end, 2);
+fn compare(name: &str, end: &str, extra: &[&str]) {
+    let a = run_on(name, end, extra, 1);
+    let b = run_on(name, end, extra, 2);
     let mut compared = 0;
     for entry in std::fs::read_dir(&a).unwrap() {
         let file = entry.unwrap().file_name();
@@ -51,10 +57,16 @@ fn compare(name: &str, end: &str) {
 #[test]
 fn water_scene_is_identical_on_one_and_two_threads() {
     // 0.05 s: long enough for the Verlet lists to be rebuilt about 11 times.
-    compare("dam-break", "0.05");
+    compare("dam-break", "0.05", &[]);
 }
 
 #[test]
 fn soil_scene_with_a_body_is_identical_on_one_and_two_threads() {
-    compare("resting-body", "0.01");
+    compare("resting-body", "0.01", &[]);
+}
+
+#[test]
+fn bodies_of_the_interface_coupling_are_identical_on_one_and_two_threads() {
+    compare("resting-body", "0.01", &["variant=recommended"]);
+    compare("floating-box", "0.01", &[]);
 }
