@@ -2,7 +2,7 @@
 //! first rises and how it heaves.
 //!
 //! Archimedes with the fall of the water level: the tank's inner area `A` (the block's x-z
-//! extent) holds the water volume `V_w = M_w / ρ_w`; a box of horizontal area `A_b`, height
+//! extent) holds the water volume `V_w = Σ m/ρ` as laid; a box of horizontal area `A_b`, height
 //! `h_b` and density `ρ_b` floats with the submerged volume `V_s = (ρ_b/ρ_w) A_b h_b`, the
 //! level is then `H = (V_w + V_s) / A` and the draft `d = V_s / A_b`. The measured draft is
 //! `H` minus the body's bottom (its centre, averaged over the last fifth of the run, minus
@@ -51,9 +51,10 @@ impl Floating {
         let volume = b.ids.len() as Real * dx * dx * dx;
         let rho_water = scene.water.map(|w| w.eos.rho0).unwrap_or(1000.0);
         let p = &scene.particles;
-        let water_mass: Real = (0..p.len())
+        // The water's volume as laid, Σ m/ρ (the block's box less the sites the body took).
+        let water_volume: Real = (0..p.len())
             .filter(|&i| p.kind[i] == Kind::Medium && p.material[i] == block.material)
-            .map(|i| p.mass[i])
+            .map(|i| p.mass[i] / p.rho[i])
             .sum();
         Self {
             name: b.name.clone(),
@@ -63,7 +64,7 @@ impl Floating {
             rho_body: b.density,
             rho_water,
             tank_area: (block.max.x - block.min.x) * (block.max.z - block.min.z),
-            water_volume: water_mass / rho_water,
+            water_volume,
         }
     }
 }
