@@ -6,7 +6,8 @@
 //! `h_b` and density `ρ_b` floats with the submerged volume `V_s = (ρ_b/ρ_w) A_b h_b`, the
 //! level is then `H = (V_w + V_s) / A` and the draft `d = V_s / A_b`. The measured draft is
 //! `H` minus the body's bottom (its centre, averaged over the last fifth of the run, minus
-//! `h_b / 2`).
+//! `h_b / 2`). Medium left resting on the body's top adds to its weight: the observer weighs
+//! it and gives Archimedes' draft with that load too.
 
 use super::Observer;
 use crate::io::summary::Metric;
@@ -93,6 +94,37 @@ impl Floating {
         }
         top.values().sum::<Real>() / top.len().max(1) as Real + 0.5 * dx
     }
+
+    /// Mass of the medium resting on the body at the end (kg): medium particles above the
+    /// body's highest particle, inside its horizontal extent. Water carried up on the box's
+    /// top does not drain off as a layer a particle or two thick.
+    fn load_on_top(&self, s: &Solver) -> Real {
+        let p = &s.scene.particles;
+        let b = s
+            .scene
+            .bodies
+            .bodies
+            .iter()
+            .find(|b| b.name == self.name)
+            .expect("built");
+        let half =
+            |a: usize| b.r_ref.iter().map(|r| r[a].abs()).fold(0.0, Real::max) + 0.5 * s.scene.dx;
+        let (hx, hz) = (half(0), half(2));
+        let top = b
+            .ids
+            .iter()
+            .map(|&id| p.pos[s.slots()[id as usize]].y)
+            .fold(Real::NEG_INFINITY, Real::max);
+        (0..p.len())
+            .filter(|&i| {
+                p.kind[i] == Kind::Medium
+                    && p.pos[i].y > top
+                    && (p.pos[i].x - b.centre.x).abs() < hx
+                    && (p.pos[i].z - b.centre.z).abs() < hz
+            })
+            .map(|i| p.mass[i])
+            .sum()
+    }
 }
 
 impl Observer for Floating {
@@ -144,6 +176,10 @@ impl Observer for Floating {
             Real::NAN
         };
         let surface = self.surface(s);
+        let load = self.load_on_top(s);
+        // Archimedes for the body with that load: the level is the same, as the load's water
+        // left the tank.
+        let loaded = (submerged * self.rho_water + load) / self.rho_water / self.area;
         let key = |k: &str| format!("{}_{}", self.name, k);
         let mut m = BTreeMap::new();
         m.insert(key("draft"), Metric::new(measured, "m", "equilibrium draft: Archimedes' water level minus the body's bottom, its centre averaged over the last fifth of the run"));
@@ -164,6 +200,19 @@ impl Observer for Floating {
             ),
         );
         m.insert(key("water_level"), Metric::new(level, "m", "Archimedes' water level with the body floating (the level falls as the body emerges)"));
+        m.insert(key("medium_on_top"), Metric::new(load, "kg", "mass of the medium resting on the body at the end (above its highest particle, inside its horizontal extent)"));
+        m.insert(
+            key("draft_archimedes_loaded"),
+            Metric::new(loaded, "m", "Archimedes' draft of the body with that load"),
+        );
+        m.insert(
+            key("draft_rel_error_loaded"),
+            Metric::new(
+                (measured - loaded) / loaded,
+                "-",
+                "relative error of the equilibrium draft against Archimedes' draft with the load",
+            ),
+        );
         m.insert(key("water_level_measured"), Metric::new(surface, "m", "water level at the end, away from the body: the mean over x-columns of one spacing, farther than the body's width from its centre, of the highest medium particle plus half a spacing"));
         m.insert(
             key("draft_from_measured_level"),

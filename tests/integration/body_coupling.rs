@@ -266,3 +266,38 @@ fn a_time_step_below_the_floor_stops_the_run_naming_the_particle() {
         stop.what
     );
 }
+
+/// The floating observer's Archimedes: for `floating-box` (water 0.4 x 0.2 m less the box
+/// 0.1 x 0.05 m, the box of half the water's density) the level with the box floating is
+/// (0.08 - 0.005 + 0.0025) / 0.4 = 0.19375 m and the draft 25 mm.
+#[test]
+fn the_floating_observer_predicts_archimedes_level_and_draft() {
+    use sphpms::runner::{run, RunOptions};
+    let sets = vec![
+        "numerics.end_time=0.02".to_string(),
+        "numerics.snapshot_interval=0".to_string(),
+    ];
+    let loaded = scenario::load(&crate::common::scenario_path("floating-box"), &sets).unwrap();
+    let out = crate::common::temp_dir("floating-observer");
+    run(
+        &loaded,
+        &RunOptions {
+            out: Some(out.clone()),
+            progress: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let metric = |k: &str| summary["metrics"][k]["value"].as_f64().unwrap();
+    assert!((metric("box_water_level") - 0.19375).abs() < 1e-12);
+    assert!((metric("box_draft_archimedes") - 0.025).abs() < 1e-12);
+    // At 0.02 s the water above the box is 7 layers of its 10 x 8 columns (about 1 g each).
+    let on_top = metric("box_medium_on_top");
+    assert!(
+        (on_top / 0.56 - 1.0).abs() < 0.01,
+        "water on the box: {on_top} kg"
+    );
+    assert_eq!(metric("medium_left_out"), 400.0);
+}
