@@ -92,7 +92,14 @@ impl Floating {
                 *y = y.max(p.pos[i].y);
             }
         }
-        top.values().sum::<Real>() / top.len().max(1) as Real + 0.5 * dx
+        // The median column: a particle pressed against a side wall (a column of its own,
+        // just past the wall's face) or a splash does not move it.
+        let mut heights: Vec<Real> = top.into_values().collect();
+        heights.sort_by(Real::total_cmp);
+        match heights.len() {
+            0 => Real::NAN,
+            n => 0.5 * (heights[(n - 1) / 2] + heights[n / 2]) + 0.5 * dx,
+        }
     }
 
     /// Mass of the medium resting on the body at the end (kg): medium particles above the
@@ -213,7 +220,7 @@ impl Observer for Floating {
                 "relative error of the equilibrium draft against Archimedes' draft with the load",
             ),
         );
-        m.insert(key("water_level_measured"), Metric::new(surface, "m", "water level at the end, away from the body: the mean over x-columns of one spacing, farther than the body's width from its centre, of the highest medium particle plus half a spacing"));
+        m.insert(key("water_level_measured"), Metric::new(surface, "m", "water level at the end, away from the body: the median over x-columns of one spacing, farther than the body's width from its centre, of the highest medium particle, plus half a spacing"));
         m.insert(
             key("draft_from_measured_level"),
             Metric::new(
