@@ -5,7 +5,7 @@
 use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::summary::{Metric, Summary, Timing};
 use crate::io::timeseries::TimeSeries;
-use crate::io::{atomic_write, ensure_writable, vtu};
+use crate::io::{atomic_write, ensure_writable, units, vtu};
 use crate::observe::{self, energy};
 use crate::particles::Kind;
 use crate::scenario::{Loaded, Scene};
@@ -133,6 +133,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     for o in &observers {
         columns.extend(o.columns());
     }
+    let dim = solver.scene.dimension;
+    let columns: Vec<String> = columns.iter().map(|c| units::column(c, dim)).collect();
     let csv_path = out.map(|d| d.join("timeseries.csv"));
     let n = &sc.numerics;
     let (mut series, mut plan) = match checkpoint {
@@ -248,6 +250,9 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
             "block sites left empty because they lie within half a spacing of a body's box",
         ),
     );
+    for m in metrics.values_mut() {
+        m.unit = units::unit(&m.unit, dim);
+    }
     let summary = summarize(loaded, &solver, metrics, status, wall);
     if let Some(dir) = out {
         write_summary(dir, &summary)?;
@@ -308,7 +313,9 @@ fn write_checkpoint(
 
 /// The energy change over the run and its largest rise, relative to the scene's energy scale.
 fn energy_metrics(series: &TimeSeries, solver: &Solver) -> BTreeMap<String, Metric> {
-    let e = series.column("energy_J").unwrap_or_default();
+    let e = series
+        .column(&units::column("energy_J", solver.scene.dimension))
+        .unwrap_or_default();
     let mut m = BTreeMap::new();
     let (Some(&e0), Some(&e1)) = (e.first(), e.last()) else {
         return m;
@@ -392,6 +399,7 @@ fn summarize(
         description: loaded.scenario.description.clone(),
         version: version::code_version(),
         status,
+        dimension: s.scene.dimension,
         parameters: serde_json::to_value(&loaded.resolved).unwrap_or(serde_json::Value::Null),
         metrics,
         timing: Timing {

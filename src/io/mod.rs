@@ -5,6 +5,7 @@
 pub mod checkpoint;
 pub mod summary;
 pub mod timeseries;
+pub mod units;
 pub mod vtu;
 
 use std::io::Write;

@@ -40,6 +40,10 @@ pub struct Timing {
     pub pair_passes: String,
 }
 
+fn three() -> u8 {
+    3
+}
+
 /// The whole summary.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Summary {
@@ -48,6 +52,10 @@ pub struct Summary {
     pub version: String,
     /// "completed", or "stopped: <reason>".
     pub status: String,
+    /// 3, or 2 for a plane scene, whose masses, forces and energies are per metre of depth
+    /// (their units say so: `N/m`, `J/m`, `kg/m`).
+    #[serde(default = "three")]
+    pub dimension: u8,
     pub parameters: serde_json::Value,
     pub metrics: BTreeMap<String, Metric>,
     pub timing: Timing,

@@ -1,10 +1,11 @@
 //! Cubic spline kernel in the form of Bui, Fukagawa, Sako, Ohno (2008), IJNAMG 32, eq. (9),
-//! which is the seed study's kernel: `s = r/h`, support `2h`, and in 3D `α = 1/(π h³)`:
+//! which is the seed study's kernel: `s = r/h`, support `2h`, `α = 1/(π h³)` in 3D and
+//! `10/(7π h²)` in 2D (Monaghan & Lattanzio 1985, eq. 21; the seed brief's plane form):
 //! `W = α (1 - 1.5 s² + 0.75 s³)` for `0 ≤ s ≤ 1`, `W = α (2 - s)³ / 4` for `1 ≤ s ≤ 2`.
 
 use crate::math::Real;
 
-/// The 3D cubic spline kernel for a fixed smoothing length `h`.
+/// The cubic spline kernel for a fixed smoothing length `h`, in 2 or 3 dimensions.
 #[derive(Clone, Copy, Debug)]
 pub struct CubicSpline {
     inv_h: Real,
@@ -12,10 +13,16 @@ pub struct CubicSpline {
 }
 
 impl CubicSpline {
-    pub fn new(h: Real) -> Self {
+    /// `dim`: 2 (a plane, W in 1/m²) or 3 (W in 1/m³).
+    pub fn new(h: Real, dim: u8) -> Self {
+        let pi = std::f64::consts::PI;
         Self {
             inv_h: 1.0 / h,
-            alpha: 1.0 / (std::f64::consts::PI * h * h * h),
+            alpha: if dim == 2 {
+                10.0 / (7.0 * pi * h * h)
+            } else {
+                1.0 / (pi * h * h * h)
+            },
         }
     }
 

@@ -33,10 +33,11 @@ enum Shape {
 }
 
 impl Kernel {
-    pub fn new(kind: KernelKind, h: Real) -> Self {
+    /// The kernel of smoothing length `h` in `dim` = 2 (a plane) or 3 dimensions.
+    pub fn new(kind: KernelKind, h: Real, dim: u8) -> Self {
         let shape = match kind {
-            KernelKind::CubicSpline => Shape::CubicSpline(CubicSpline::new(h)),
-            KernelKind::WendlandC2 => Shape::WendlandC2(WendlandC2::new(h)),
+            KernelKind::CubicSpline => Shape::CubicSpline(CubicSpline::new(h, dim)),
+            KernelKind::WendlandC2 => Shape::WendlandC2(WendlandC2::new(h, dim)),
         };
         Self { h, shape }
     }
@@ -54,7 +55,7 @@ impl Kernel {
         2.0 * self.h
     }
 
-    /// Kernel value `W(r)` (1/m³).
+    /// Kernel value `W(r)` (1/m³; 1/m² in a plane).
     #[inline(always)]
     pub fn w(&self, r: Real) -> Real {
         match &self.shape {
@@ -63,7 +64,7 @@ impl Kernel {
         }
     }
 
-    /// `(dW/dr) / r` (1/m⁵), so that `∇_i W_ij = x_ij · dw_dr_over_r(r)`; finite at `r = 0`.
+    /// `(dW/dr) / r` (1/m⁵; 1/m⁴ in a plane), so that `∇_i W_ij = x_ij · dw_dr_over_r(r)`; finite at `r = 0`.
     #[inline(always)]
     pub fn dw_dr_over_r(&self, r: Real) -> Real {
         match &self.shape {

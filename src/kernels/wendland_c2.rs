@@ -1,12 +1,12 @@
-//! Wendland C2 kernel in 3D (Wendland 1995, Adv. Comput. Math. 4; in the SPH form of Dehnen &
-//! Aly 2012, MNRAS 425, Table 1), written with the seed's `s = r/h` and support `2h`:
-//! `W = α (1 - s/2)⁴ (2 s + 1)` for `0 ≤ s ≤ 2`, `α = 21 / (16 π h³)`.
+//! Wendland C2 kernel (Wendland 1995, Adv. Comput. Math. 4; in the SPH form of Dehnen & Aly
+//! 2012, MNRAS 425, Table 1), written with the seed's `s = r/h` and support `2h`:
+//! `W = α (1 - s/2)⁴ (2 s + 1)` for `0 ≤ s ≤ 2`, `α = 21 / (16 π h³)` in 3D, `7 / (4 π h²)` in 2D.
 //! Its Fourier transform is positive, so unlike the cubic spline it has no pairing instability
 //! at any neighbour number (Dehnen & Aly 2012, § 3): particles do not clump in pairs.
 
 use crate::math::Real;
 
-/// The 3D Wendland C2 kernel for a fixed smoothing length `h`.
+/// The Wendland C2 kernel for a fixed smoothing length `h`, in 2 or 3 dimensions.
 #[derive(Clone, Copy, Debug)]
 pub struct WendlandC2 {
     inv_h: Real,
@@ -14,10 +14,16 @@ pub struct WendlandC2 {
 }
 
 impl WendlandC2 {
-    pub fn new(h: Real) -> Self {
+    /// `dim`: 2 (a plane, W in 1/m²) or 3 (W in 1/m³).
+    pub fn new(h: Real, dim: u8) -> Self {
+        let pi = std::f64::consts::PI;
         Self {
             inv_h: 1.0 / h,
-            alpha: 21.0 / (16.0 * std::f64::consts::PI * h * h * h),
+            alpha: if dim == 2 {
+                7.0 / (4.0 * pi * h * h)
+            } else {
+                21.0 / (16.0 * pi * h * h * h)
+            },
         }
     }
 

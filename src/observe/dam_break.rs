@@ -33,6 +33,47 @@ pub struct DamBreak {
 /// Residual heights are compared over `τ ≤ 3` (the window; later the column is thin).
 const TAU_MAX: Real = 3.0;
 
+/// The largest clock offset fitted to the front (T units), and the grid step of the fit.
+const T0_MAX: Real = 0.5;
+const T0_STEP: Real = 0.001;
+
+/// The RMS relative error of the front `Z(T - t0)` against the reference points, or NaN if the
+/// run does not cover them all.
+fn front_error_shifted(refs: &[(Real, Real)], t: &[Real], z: &[Real], t0: Real) -> Real {
+    let mut sum = 0.0;
+    for &(tr, zr) in refs {
+        let ts = tr - t0;
+        let v = if ts <= t.first().copied().unwrap_or(0.0) {
+            z.first().copied().unwrap_or(Real::NAN)
+        } else {
+            match interpolate(t, z, ts) {
+                Some(v) => v,
+                None => return Real::NAN,
+            }
+        };
+        sum += ((v - zr) / zr).powi(2);
+    }
+    (sum / refs.len() as Real).sqrt()
+}
+
+/// The offset `T0` in `[0, T0_MAX]` that minimises the front's RMS relative error, with it.
+fn fit_clock_offset(refs: &[(Real, Real)], t: &[Real], z: &[Real]) -> (Real, Real) {
+    let steps = (T0_MAX / T0_STEP).round() as usize;
+    (0..=steps)
+        .map(|k| {
+            let t0 = k as Real * T0_STEP;
+            (t0, front_error_shifted(refs, t, z, t0))
+        })
+        .filter(|p| p.1.is_finite())
+        .fold((Real::NAN, Real::NAN), |best, p| {
+            if best.1.is_nan() || p.1 < best.1 {
+                p
+            } else {
+                best
+            }
+        })
+}
+
 impl DamBreak {
     pub fn new(scene: &Scene, block: &BlockInfo) -> Self {
         Self {
@@ -110,7 +151,24 @@ impl Observer for DamBreak {
         };
         let (front_rel, front_abs, nf) = rms(&front_ref, &t_big, &z);
         let (res_rel, res_abs, nr) = rms(&resid_ref, &tau, &eta);
+        let (t0, front_rel_offset) = fit_clock_offset(&front_ref, &t_big, &z);
         let mut m = BTreeMap::new();
+        m.insert(
+            "front_clock_offset_T0".into(),
+            Metric::new(
+                t0,
+                "-",
+                "clock offset T0 (T units, 0 to 0.5) fitted to the front: the experiment's gate release lags the model's start",
+            ),
+        );
+        m.insert(
+            "front_rms_rel_error_offset".into(),
+            Metric::new(
+                front_rel_offset,
+                "-",
+                "RMS of (Z_sph(T - T0) - Z_exp(T))/Z_exp(T) with the fitted clock offset T0",
+            ),
+        );
         let note = |n: usize, total: usize| {
             if n < total {
                 format!(" (NaN: the run covers only {n} of {total} points)")
@@ -165,6 +223,15 @@ impl Observer for DamBreak {
                         t_big
                             .iter()
                             .copied()
+                            .zip(z.iter().copied())
+                            .filter(|p| p.0 <= 3.6)
+                            .collect(),
+                    ),
+                    Series::line(
+                        &format!("SPH, clock shifted by T0 = {t0:.3}"),
+                        t_big
+                            .iter()
+                            .map(|&t| t + t0)
                             .zip(z.iter().copied())
                             .filter(|p| p.0 <= 3.6)
                             .collect(),

@@ -49,7 +49,7 @@ impl Floating {
                 (l.min(r.y), h.max(r.y))
             });
         let height = hi - lo + dx;
-        let volume = b.ids.len() as Real * dx * dx * dx;
+        let volume = b.ids.len() as Real * crate::scenario::build::cell_volume(dx, scene.dimension);
         let rho_water = scene.water.map(|w| w.eos.rho0).unwrap_or(1000.0);
         let p = &scene.particles;
         // The water's volume as laid, Σ m/ρ (the block's box less the sites the body took).
@@ -64,7 +64,13 @@ impl Floating {
             area: volume / height,
             rho_body: b.density,
             rho_water,
-            tank_area: (block.max.x - block.min.x) * (block.max.z - block.min.z),
+            // A plane scene's "area" is the tank's width times a metre of depth.
+            tank_area: (block.max.x - block.min.x)
+                * if scene.dimension == 2 {
+                    1.0
+                } else {
+                    block.max.z - block.min.z
+                },
             water_volume,
         }
     }

@@ -7,7 +7,8 @@
 //!
 //! Near a free surface the support is cut and `L_i` grows without bound; there the correction is
 //! faded out: `L_i = I + w (M_i⁻¹ - I)` with `w` rising linearly from 0 at `det M_i = 0.4` to 1
-//! at `det M_i = 0.8` (a full support gives `det M ≈ 0.95-1`).
+//! at `det M_i = 0.8` (a full support gives `det M ≈ 0.95-1`). In a plane the same holds for
+//! the 2×2 matrix of the x-y plane.
 
 use super::fluid_rates::MomentumIn;
 use crate::kernels::Kernel;
@@ -32,6 +33,11 @@ pub fn correction_matrix(
         let c = -rec[j].mass / rec[j].rho * kernel.dw_dr_over_r(r);
         m += (xij * c) * xij.transpose();
     });
+    // A plane scene has no neighbour off z = 0: its moment along z is empty, and the plane's
+    // 2×2 matrix is inverted with a unit z entry.
+    if m[(2, 2)] == 0.0 {
+        m[(2, 2)] = 1.0;
+    }
     let det = m.determinant();
     let w = ((det - DET_OFF) / (DET_FULL - DET_OFF)).clamp(0.0, 1.0);
     match m.try_inverse() {

@@ -56,6 +56,8 @@ pub struct BlockInfo {
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub name: String,
+    /// 3, or 2 for a plane scene (masses, forces and energies per metre of depth).
+    pub dimension: u8,
     pub particles: Particles,
     pub domain: Domain,
     /// Initial particle spacing Δd (m).
@@ -91,24 +93,44 @@ fn v3(a: &[f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
+/// The volume a lattice site stands for: Δd³, or Δd² in a plane (per metre of depth).
+pub fn cell_volume(dx: Real, dim: u8) -> Real {
+    site_mass(1.0, dx, dim)
+}
+
+/// The mass of a lattice site of density `rho`: `ρ Δd³` (`ρ Δd²` in a plane), multiplied in
+/// turn as the masses always were (the same bits).
+fn site_mass(rho: Real, dx: Real, dim: u8) -> Real {
+    if dim == 2 {
+        rho * dx * dx
+    } else {
+        rho * dx * dx * dx
+    }
+}
+
 fn count(len: Real, dx: Real) -> usize {
     ((len / dx) + 1e-6).floor().max(0.0) as usize
 }
 
-/// The particle sites of the block `[lo, hi]` and the volume each one stands for (m³).
+/// The particle sites of the block `[lo, hi]` and the volume each one stands for (m³; m² in a
+/// plane, `dim` = 2).
 ///
-/// Cubic: `lo + (k + ½) Δd`, volume Δd³. Face-centred cubic: the sites of a cubic grid of half
-/// the cube side `a = 4^(1/3) Δd` whose indices sum to an even number, volume `a³/4 = Δd³`.
+/// Cubic: `lo + (k + ½) Δd`, volume Δd³ (Δd²). Face-centred cubic: the sites of a cubic grid of
+/// half the cube side `a = 4^(1/3) Δd` whose indices sum to an even number, volume `a³/4 = Δd³`.
+/// In a plane the same rule on a grid of half sides `a/2` along x and `a √3/2` along y, with
+/// `a = (2/√3)^(1/2) Δd`, is the hexagonal close packing of one site per Δd² (the plane's
+/// "fcc"), on the single layer of the plane's z slice.
 /// Along each axis the half side is stretched to fill the block with whole layers (an even
 /// number across a periodic axis, so that the packing closes on itself); the volume follows.
-/// Why fcc: under pressure a cubic lattice is not a stable packing for SPH — a compressed
-/// column rearranges once it is left alone — while the close-packed fcc stays put.
+/// Why close packing: under pressure a cubic lattice is not a stable packing for SPH — a
+/// compressed column rearranges once it is left alone — while the close-packed one stays put.
 fn lattice_sites(
     lattice: schema::Lattice,
     lo: Vec3,
     hi: Vec3,
     dx: Real,
     periodic: [bool; 3],
+    dim: u8,
 ) -> (Vec<Vec3>, Real) {
     let mut sites = Vec::new();
     match lattice {
@@ -122,15 +144,22 @@ fn lattice_sites(
                     }
                 }
             }
-            (sites, dx * dx * dx)
+            (sites, cell_volume(dx, dim))
         }
         schema::Lattice::Fcc => {
-            let half_side = 0.5 * 4f64.cbrt() * dx;
+            let half_side = if dim == 2 {
+                let a = (2.0 / 3f64.sqrt()).sqrt() * dx;
+                Vec3::new(0.5 * a, 0.5 * 3f64.sqrt() * a, dx)
+            } else {
+                Vec3::repeat(0.5 * 4f64.cbrt() * dx)
+            };
             let mut n = [0usize; 3];
             let mut step = Vec3::zeros();
             for a in 0..3 {
-                let layers = (hi[a] - lo[a]) / half_side;
-                n[a] = if periodic[a] {
+                let layers = (hi[a] - lo[a]) / half_side[a];
+                n[a] = if dim == 2 && a == 2 {
+                    1
+                } else if periodic[a] {
                     2 * ((0.5 * layers).round() as usize).max(1)
                 } else {
                     (layers.round() as usize).max(1)
@@ -147,7 +176,12 @@ fn lattice_sites(
                     }
                 }
             }
-            (sites, 2.0 * step.x * step.y * step.z)
+            let volume = if dim == 2 {
+                2.0 * step.x * step.y
+            } else {
+                2.0 * step.x * step.y * step.z
+            };
+            (sites, volume)
         }
     }
 }
@@ -155,6 +189,7 @@ fn lattice_sites(
 impl Scene {
     pub fn build(s: &Scenario) -> Result<Scene, String> {
         let dx = s.numerics.spacing;
+        let dim = s.dimension;
         let h = s.numerics.h_factor * dx;
         let domain = Domain {
             min: v3(&s.domain.min),
@@ -177,7 +212,7 @@ impl Scene {
             }),
             _ => None,
         });
-        let kernel = Kernel::new(s.numerics.kernel, h);
+        let kernel = Kernel::new(s.numerics.kernel, h, s.dimension);
         let soil = s.materials.iter().find_map(|m| match m {
             schema::Material::Soil(m) => {
                 let dp = DruckerPrager::new(
@@ -219,7 +254,7 @@ impl Scene {
                 .ok_or("unknown material")? as u16;
             let (lo, hi) = (v3(&b.min), v3(&b.max));
             let top = hi.y;
-            let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic);
+            let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic, dim);
             for x in sites {
                 if s.bodies.iter().any(|body| near_body(&x, body, dx)) {
                     medium_left_out += 1;
@@ -244,7 +279,7 @@ impl Scene {
                 };
                 let mass = match b.lattice {
                     // Δd³ multiplied in turn, as cubic blocks always were (same bits).
-                    schema::Lattice::Cubic => rho * dx * dx * dx,
+                    schema::Lattice::Cubic => site_mass(rho, dx, dim),
                     schema::Lattice::Fcc => rho * volume,
                 };
                 p.push(Kind::Medium, mat, u32::MAX, x, rho, mass, pressure);
@@ -265,7 +300,15 @@ impl Scene {
                 wall_face.resize(p.len(), WallFace::NONE);
                 &mut wall_face
             });
-            add_tank(&mut p, normals, t, &domain, dx, wall_material, wall_rho);
+            add_tank(
+                &mut p,
+                normals,
+                t,
+                &domain,
+                dx,
+                wall_material,
+                (wall_rho, site_mass(wall_rho, dx, dim)),
+            );
         }
         let mut bodies = Bodies::default();
         let mut body_motion = Vec::new();
@@ -295,7 +338,7 @@ impl Scene {
                             bi as u32,
                             centre + off * dx,
                             pair_density,
-                            pair_density * dx * dx * dx,
+                            site_mass(pair_density, dx, dim),
                             0.0,
                         );
                     }
@@ -303,7 +346,7 @@ impl Scene {
             }
             let ids: Vec<u32> = (first..p.len() as u32).collect();
             let pos: Vec<Vec3> = ids.iter().map(|&id| p.pos[id as usize]).collect();
-            let mass = vec![b.density * dx * dx * dx; ids.len()];
+            let mass = vec![site_mass(b.density, dx, dim); ids.len()];
             let mut body =
                 RigidBody::new(&b.name, variant, (b.density, pair_density), ids, &pos, mass);
             body.held = b.held;
@@ -339,6 +382,7 @@ impl Scene {
             .collect();
         Ok(Scene {
             name: s.name.clone(),
+            dimension: dim,
             particles: p,
             domain,
             dx,
@@ -414,7 +458,7 @@ fn add_tank(
     domain: &Domain,
     dx: Real,
     material: u16,
-    rho: Real,
+    (rho, mass): (Real, Real),
 ) {
     let names = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
     let pad = t.layers as Real * dx;
@@ -447,15 +491,7 @@ fn add_tank(
                     if let Some(faces) = faces.as_deref_mut() {
                         faces.push(WallFace::outside(&x, &inner_lo, &inner_hi));
                     }
-                    p.push(
-                        Kind::Wall,
-                        material,
-                        u32::MAX,
-                        x,
-                        rho,
-                        rho * dx * dx * dx,
-                        0.0,
-                    );
+                    p.push(Kind::Wall, material, u32::MAX, x, rho, mass, 0.0);
                 }
             }
         }

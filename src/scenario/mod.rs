@@ -1,6 +1,7 @@
 //! Scenarios: the TOML schema, `--set` overrides, validation and the scene builder.
 pub mod build;
 pub mod overrides;
+pub mod plane;
 pub mod registry;
 pub mod schema;
 mod validate;
@@ -65,8 +66,13 @@ pub fn load_str(
         overrides::apply(&mut value, s)
             .map_err(|m| InputError::new(file, format!("--set {s}: {m}")))?;
     }
+    // A plane file's [x, y] arrays become those of its z slice (`plane`).
+    let mut typed = value.clone();
+    if plane::dimension(&typed) == Some(2) {
+        plane::to_slice(&mut typed).map_err(|m| InputError::new(file, m))?;
+    }
     // Through serde_path_to_error, so that a wrong type or an unknown name names its key.
-    let scenario: Scenario = serde_path_to_error::deserialize(value.clone()).map_err(
+    let scenario: Scenario = serde_path_to_error::deserialize(typed).map_err(
         |e: serde_path_to_error::Error<toml::de::Error>| {
             let message = e.inner().message().trim().replace('\n', " ");
             match e.path().to_string().as_str() {

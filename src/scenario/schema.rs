@@ -14,6 +14,10 @@ pub struct Scenario {
     /// The paper or data the case is checked against.
     #[serde(default)]
     pub reference: String,
+    /// 3 (default) or 2: a plane scene in x-y, its points and extents given as [x, y], its
+    /// masses, forces and energies per metre of depth (`scenario::plane`).
+    #[serde(default = "default_dimension")]
+    pub dimension: u8,
     pub numerics: Numerics,
     /// Gravity (m/s²); y is vertical.
     #[serde(default = "default_gravity")]
@@ -28,6 +32,10 @@ pub struct Scenario {
     pub bodies: Vec<Body>,
     #[serde(default)]
     pub observers: Vec<Observer>,
+}
+
+fn default_dimension() -> u8 {
+    3
 }
 
 fn default_gravity() -> [f64; 3] {

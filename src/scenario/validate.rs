@@ -49,6 +49,12 @@ use crate::neighbors::cell_list::MAX_CELLS;
 impl Scenario {
     /// Every check; the first failure is returned.
     pub fn validate(&self) -> Result<(), String> {
+        if self.dimension != 2 && self.dimension != 3 {
+            return Err(format!(
+                "key `dimension` = {}: must be 2 (a plane scene) or 3",
+                self.dimension
+            ));
+        }
         let n = &self.numerics;
         positive("numerics.spacing", n.spacing)?;
         positive("numerics.h_factor", n.h_factor)?;

@@ -7,7 +7,7 @@ use sphpms::math::Vec3;
 #[test]
 fn cubic_lattice_sum_matches_the_design_targets() {
     let dx = 1.0;
-    let k = CubicSpline::new(1.2 * dx);
+    let k = CubicSpline::new(1.2 * dx, 3);
     let (mut sum, mut neighbours) = (0.0, 0);
     for i in -3i32..=3 {
         for j in -3i32..=3 {
@@ -32,7 +32,7 @@ const KINDS: [KernelKind; 2] = [KernelKind::CubicSpline, KernelKind::WendlandC2]
 fn kernel_integrates_to_one() {
     for kind in KINDS {
         // Midpoint rule on a fine grid over the support.
-        let k = Kernel::new(kind, 0.5);
+        let k = Kernel::new(kind, 0.5, 3);
         let n = 80;
         let d = 2.0 * k.support() / n as f64;
         let mut sum = 0.0;
@@ -54,7 +54,7 @@ fn wendland_c2_has_its_published_values() {
     // Dehnen & Aly (2012), Table 1, in s = r/h with support 2h: W(0) = 21/(16 π h³),
     // W(h) = α (1/2)⁴ 3, and zero from 2h on.
     let h = 0.3;
-    let k = Kernel::new(KernelKind::WendlandC2, h);
+    let k = Kernel::new(KernelKind::WendlandC2, h, 3);
     let alpha = 21.0 / (16.0 * std::f64::consts::PI * h * h * h);
     assert_relative_eq!(k.w(0.0), alpha, max_relative = 1e-15);
     assert_relative_eq!(k.w(h), alpha * 3.0 / 16.0, max_relative = 1e-15);
@@ -70,7 +70,7 @@ fn wendland_c2_has_its_published_values() {
 #[test]
 fn gradient_is_antisymmetric_and_the_derivative_of_w() {
     for kind in KINDS {
-        let k = Kernel::new(kind, 0.3);
+        let k = Kernel::new(kind, 0.3, 3);
         for &(x, y, z) in &[
             (0.1, 0.05, -0.2),
             (0.31, 0.0, 0.2),
@@ -110,7 +110,7 @@ fn first_moment_yy(k: &CubicSpline, sites: &[Vec3], volume: f64) -> f64 {
 #[test]
 fn first_moment_of_the_gradient_on_cubic_and_fcc_lattices() {
     let dx = 1.0;
-    let k = CubicSpline::new(1.2 * dx);
+    let k = CubicSpline::new(1.2 * dx, 3);
     let cubic: Vec<Vec3> = (-4i32..=4)
         .flat_map(|i| (-4i32..=4).flat_map(move |j| (-4i32..=4).map(move |l| (i, j, l))))
         .map(|(i, j, l)| Vec3::new(i as f64, j as f64, l as f64) * dx)
