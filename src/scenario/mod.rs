@@ -68,8 +68,15 @@ pub fn load_str(
     }
     // A plane file's [x, y] arrays become those of its z slice (`plane`).
     let mut typed = value.clone();
-    if plane::dimension(&typed) == Some(2) {
-        plane::to_slice(&mut typed).map_err(|m| InputError::new(file, m))?;
+    match plane::dimension(&typed) {
+        Some(2) => plane::to_slice(&mut typed).map_err(|m| InputError::new(file, m))?,
+        Some(3) | None => {}
+        Some(d) => {
+            return Err(InputError::new(
+                file,
+                format!("key `dimension` = {d}: must be 2 (a plane scene) or 3"),
+            ))
+        }
     }
     // Through serde_path_to_error, so that a wrong type or an unknown name names its key.
     let scenario: Scenario = serde_path_to_error::deserialize(typed).map_err(

@@ -51,7 +51,7 @@ fn unknown_key() {
 fn wrong_type() {
     let f = with_file(
         "type",
-        &dam_break_text().replace("spacing = 0.005715", "spacing = \"fine\""),
+        &dam_break_text().replace("spacing = 0.0028575", "spacing = \"fine\""),
     );
     expect_error(
         &["scenario", &f, "--quiet"],
@@ -61,7 +61,9 @@ fn wrong_type() {
 
 #[test]
 fn unknown_name_of_a_choice() {
-    let f = scenario_path("hydrostatic-column").display().to_string();
+    let f = scenario_path("hydrostatic-column-slab")
+        .display()
+        .to_string();
     expect_error(
         &["scenario", &f, "--quiet", "--set", "blocks.0.lattice=hex"],
         &[&f, "blocks[0].lattice", "hex", "fcc"],
@@ -96,7 +98,7 @@ fn block_outside_the_tank() {
             &f,
             "--quiet",
             "--set",
-            "blocks.0.max=[0.6,0.1143,0.04572]",
+            "blocks.0.max=[0.6,0.1143]",
         ],
         &["blocks[0]", "0.6"],
     );

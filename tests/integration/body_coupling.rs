@@ -206,7 +206,7 @@ fn light_and_dense_bodies_rest_on_the_floor_at_the_default_time_step() {
 /// box, and the sites left out (within half a spacing of the box) are counted.
 #[test]
 fn a_body_inside_a_block_leaves_no_medium_in_its_box() {
-    let path = crate::common::scenario_path("floating-box");
+    let path = crate::common::scenario_path("floating-box-slab");
     let text = std::fs::read_to_string(&path).unwrap();
     let (sc, _) = scenario::load_str(&text, "floating-box", &[]).unwrap();
     let scene = Scene::build(&sc).unwrap();
@@ -228,7 +228,7 @@ fn a_body_inside_a_block_leaves_no_medium_in_its_box() {
 
 #[test]
 fn a_body_in_a_wall_is_an_error_naming_both() {
-    let path = crate::common::scenario_path("floating-box");
+    let path = crate::common::scenario_path("floating-box-slab");
     let text = std::fs::read_to_string(&path).unwrap();
     let err = scenario::load_str(
         &text,
@@ -247,7 +247,7 @@ fn a_body_in_a_wall_is_an_error_naming_both() {
 /// stops and names it, instead of crawling on.
 #[test]
 fn a_time_step_below_the_floor_stops_the_run_naming_the_particle() {
-    let path = crate::common::scenario_path("floating-box");
+    let path = crate::common::scenario_path("floating-box-slab");
     let text = std::fs::read_to_string(&path).unwrap();
     let (sc, _) = scenario::load_str(&text, "floating-box", &[]).unwrap();
     let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
@@ -277,7 +277,7 @@ fn the_floating_observer_predicts_archimedes_level_and_draft() {
         "numerics.end_time=0.02".to_string(),
         "numerics.snapshot_interval=0".to_string(),
     ];
-    let loaded = scenario::load(&crate::common::scenario_path("floating-box"), &sets).unwrap();
+    let loaded = scenario::load(&crate::common::scenario_path("floating-box-slab"), &sets).unwrap();
     let out = crate::common::temp_dir("floating-observer");
     run(
         &loaded,

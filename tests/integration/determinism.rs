@@ -57,7 +57,7 @@ fn compare(name: &str, end: &str, extra: &[&str]) {
 #[test]
 fn water_scene_is_identical_on_one_and_two_threads() {
     // 0.05 s: long enough for the Verlet lists to be rebuilt about 11 times.
-    compare("dam-break", "0.05", &[]);
+    compare("dam-break-slab", "0.05", &[]);
 }
 
 #[test]

@@ -14,7 +14,7 @@ fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
     let mut sets = periodic_column(dx);
     sets.push(format!("materials.0.gradient_correction={correction}"));
     sets.push(format!("blocks.0.lattice={lattice}"));
-    let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
+    let loaded = scenario::load(&scenario_path("hydrostatic-column-slab"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
     let mut s = Solver::new(scene, 0.2, None).unwrap();
     s.step(1e-9).unwrap();

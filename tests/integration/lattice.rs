@@ -12,7 +12,7 @@ fn block(lattice: &str) -> (Scene, f64) {
     let mut sets = periodic_column(dx);
     sets.push("blocks.0.hydrostatic=false".into());
     sets.push(format!("blocks.0.lattice={lattice}"));
-    let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
+    let loaded = scenario::load(&scenario_path("hydrostatic-column-slab"), &sets).unwrap();
     (Scene::build(&loaded.scenario).unwrap(), dx)
 }
 

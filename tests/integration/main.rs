@@ -11,6 +11,7 @@ mod gradient_correction;
 mod kernel;
 mod lattice;
 mod neighbors;
+mod plane;
 mod plots;
 mod rigid;
 mod robustness;

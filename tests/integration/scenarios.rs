@@ -62,7 +62,7 @@ fn coarse_hydrostatic_column_settles() {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let loaded = scenario::load(&scenario_path("hydrostatic-column"), &sets).unwrap();
+    let loaded = scenario::load(&scenario_path("hydrostatic-column-slab"), &sets).unwrap();
     let r = run(&loaded, &RunOptions::default()).unwrap();
     let l2 = r.summary.metrics["pressure_l2_error"].value;
     let grad = r.summary.metrics["pressure_gradient_error"].value;

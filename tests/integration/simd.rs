@@ -74,7 +74,7 @@ fn the_avx2_passes_give_the_scalar_rates() {
         return;
     }
     let scene = |sets: &[String]| {
-        let sc = scenario::load(&scenario_path("dam-break"), sets)
+        let sc = scenario::load(&scenario_path("dam-break-slab"), sets)
             .unwrap()
             .scenario;
         Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap()

@@ -295,7 +295,8 @@ fn a_soil_collapse_on_a_free_slip_floor_stays_in_its_tank() {
     ]
     .map(String::from)
     .to_vec();
-    let loaded = scenario::load(&crate::common::scenario_path("soil-collapse"), &sets).unwrap();
+    let loaded =
+        scenario::load(&crate::common::scenario_path("soil-collapse-slab"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
     let mut s = Solver::new(scene, loaded.scenario.numerics.cfl, None).unwrap();
     while s.time < 0.2 {

@@ -155,7 +155,7 @@ fn a_thin_periodic_water_slab_narrows_the_skin_and_finds_every_pair() {
     use sphpms::scenario::{self, Scene};
     use sphpms::solver::Solver;
     let sets = ["numerics.h_factor=1.5".to_string()];
-    let sc = scenario::load(&scenario_path("dam-break"), &sets)
+    let sc = scenario::load(&scenario_path("dam-break-slab"), &sets)
         .unwrap()
         .scenario;
     let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();

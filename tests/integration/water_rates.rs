@@ -29,7 +29,7 @@ fn continuity(s: &Solver, rho: &[f64], i: usize) -> f64 {
 
 #[test]
 fn the_density_rate_is_the_continuity_equation_also_after_a_sort_mid_step() {
-    let sc = scenario::load(&scenario_path("dam-break"), &[])
+    let sc = scenario::load(&scenario_path("dam-break-slab"), &[])
         .unwrap()
         .scenario;
     let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
