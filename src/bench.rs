@@ -1,6 +1,7 @@
-//! The `bench` command: the speed of a step on five scene types (3D water dam break, soil
+//! The `bench` command: the speed of a step on eight scene types (3D water dam break, soil
 //! block, soil block with a standing rigid body, and periodic boxes of water and of soil,
-//! whose make-up does not change with their size) at several sizes, on 2 threads and on 1. Prints
+//! whose make-up does not change with their size; and as plane scenes of the same particle
+//! counts, the dam break and the two boxes) at several sizes, on 2 threads and on 1. Prints
 //! one table (particles, neighbours, particle-steps/s, in-support pair interactions/s of the
 //! force pass, bytes per particle from the peak resident set) and writes it as CSV.
 
@@ -21,6 +22,12 @@ pub enum SceneType {
     WaterBox,
     /// The same box filled with soil: the soil step's scaling with the particle count alone.
     SoilBox,
+    /// The water dam break as a plane (2D) scene of the same particle count.
+    PlaneWater,
+    /// The periodic water box as a plane scene.
+    PlaneWaterBox,
+    /// The periodic soil box as a plane scene.
+    PlaneSoilBox,
 }
 
 impl SceneType {
@@ -36,16 +43,51 @@ impl SceneType {
             SceneType::SoilWithBody => "soil-body",
             SceneType::WaterBox => "water-box",
             SceneType::SoilBox => "soil-box",
+            SceneType::PlaneWater => "plane-water",
+            SceneType::PlaneWaterBox => "plane-water-box",
+            SceneType::PlaneSoilBox => "plane-soil-box",
         }
     }
 
-    pub const ALL: [SceneType; 5] = [
+    pub const ALL: [SceneType; 8] = [
         SceneType::Water,
         SceneType::Soil,
         SceneType::SoilWithBody,
         SceneType::WaterBox,
         SceneType::SoilBox,
+        SceneType::PlaneWater,
+        SceneType::PlaneWaterBox,
+        SceneType::PlaneSoilBox,
     ];
+
+    /// A plane (2D) scene.
+    pub fn is_plane(self) -> bool {
+        matches!(
+            self,
+            SceneType::PlaneWater | SceneType::PlaneWaterBox | SceneType::PlaneSoilBox
+        )
+    }
+
+    /// A box periodic along every axis of its dimension.
+    pub fn is_periodic_box(self) -> bool {
+        matches!(
+            self,
+            SceneType::WaterBox
+                | SceneType::SoilBox
+                | SceneType::PlaneWaterBox
+                | SceneType::PlaneSoilBox
+        )
+    }
+
+    fn is_water(self) -> bool {
+        matches!(
+            self,
+            SceneType::Water
+                | SceneType::WaterBox
+                | SceneType::PlaneWater
+                | SceneType::PlaneWaterBox
+        )
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -54,6 +96,9 @@ impl SceneType {
             SceneType::SoilWithBody => "soil block + body",
             SceneType::WaterBox => "water box (periodic)",
             SceneType::SoilBox => "soil box (periodic)",
+            SceneType::PlaneWater => "plane water dam break",
+            SceneType::PlaneWaterBox => "plane water box (periodic)",
+            SceneType::PlaneSoilBox => "plane soil box (periodic)",
         }
     }
 }
@@ -61,8 +106,11 @@ impl SceneType {
 /// A 3D scene: a 0.6 m cube of medium against the back wall of a 1.6 x 0.7 x 0.6 m tank,
 /// released at t = 0 (for soil, a sand at geostatic stress; with a standing body beside it).
 pub fn scene_text(kind: SceneType, spacing: f64) -> String {
-    if matches!(kind, SceneType::WaterBox | SceneType::SoilBox) {
+    if kind.is_periodic_box() {
         return box_text(kind, spacing);
+    }
+    if kind == SceneType::PlaneWater {
+        return plane_dam_break_text(spacing);
     }
     let material = match kind {
         SceneType::Water => WATER,
@@ -90,6 +138,19 @@ pub fn scene_text(kind: SceneType, spacing: f64) -> String {
     )
 }
 
+/// The plane dam break: the 0.6 m square column against the back wall of a 1.6 x 0.7 m tank.
+fn plane_dam_break_text(spacing: f64) -> String {
+    let pad = 4.0 * spacing;
+    format!(
+        "name = \"bench\"\ndescription = \"bench\"\ndimension = 2\ngravity = [0.0, -9.81]\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
+         [domain]\nmin = [{lo}, {lo}]\nmax = [{x}, 0.8]\n[[materials]]\n{WATER}\
+         [[blocks]]\nname = \"column\"\nmaterial = \"m\"\nmin = [0.0, 0.0]\nmax = [0.6, 0.6]\nhydrostatic = true\n\
+         [[walls]]\nmin = [0.0, 0.0]\nmax = [1.6, 0.7]\nlayers = 3\nopen = [\"+y\"]\nslip = \"free-slip\"\n",
+        lo = -pad,
+        x = 1.6 + pad,
+    )
+}
+
 /// The bench's materials: water, and a sand (cohesionless in the tanks).
 const WATER: &str = "model = \"water\"\nname = \"m\"\ndensity = 1000.0\nsound_speed = 20.0\nviscosity_alpha = 0.02\ndiffusion = \"fourtakas\"\n";
 const SOIL: &str = "model = \"soil\"\nname = \"m\"\ndensity = 1800.0\nyoung_modulus = 5.0e6\npoisson_ratio = 0.3\nfriction_angle = 30.0\ncohesion = 0.0\nviscosity_alpha = 0.1\n";
@@ -100,11 +161,15 @@ const BOX: f64 = 0.6;
 /// A `BOX`-wide cube of water (or soil) at rest, periodic along x, y and z, without gravity;
 /// `spacing` should divide `BOX` so that the lattice closes across the periodic faces.
 fn box_text(kind: SceneType, spacing: f64) -> String {
-    let material = if kind == SceneType::SoilBox {
-        SOIL
-    } else {
-        WATER
-    };
+    let material = if kind.is_water() { WATER } else { SOIL };
+    if kind.is_plane() {
+        return format!(
+            "name = \"bench\"\ndescription = \"bench\"\ndimension = 2\ngravity = [0.0, 0.0]\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
+             [domain]\nmin = [0.0, 0.0]\nmax = [{BOX}, {BOX}]\nperiodic = [true, true]\n\
+             [[materials]]\n{material}\
+             [[blocks]]\nname = \"box\"\nmaterial = \"m\"\nmin = [0.0, 0.0]\nmax = [{BOX}, {BOX}]\n"
+        );
+    }
     format!(
         "name = \"bench\"\ndescription = \"bench\"\ngravity = [0.0, 0.0, 0.0]\n[numerics]\nspacing = {spacing}\nend_time = 1.0\noutput_interval = 0.1\n\
          [domain]\nmin = [0.0, 0.0, 0.0]\nmax = [{BOX}, {BOX}, {BOX}]\nperiodic = [true, true, true]\n\
@@ -142,10 +207,14 @@ fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
     for ((v, x), k) in p.vel.iter_mut().zip(&p.pos).zip(&p.kind) {
         match (kind, *k) {
             (_, Kind::Wall) | (SceneType::Soil | SceneType::SoilWithBody, _) => {}
-            (SceneType::Water, _) => v.x += u,
-            (SceneType::WaterBox | SceneType::SoilBox, _) => {
-                v.x += 0.5 * u * (wavenumber * x.y).sin()
-            }
+            (SceneType::Water | SceneType::PlaneWater, _) => v.x += u,
+            (
+                SceneType::WaterBox
+                | SceneType::SoilBox
+                | SceneType::PlaneWaterBox
+                | SceneType::PlaneSoilBox,
+                _,
+            ) => v.x += 0.5 * u * (wavenumber * x.y).sin(),
         }
     }
     s
@@ -154,8 +223,10 @@ fn set_in_motion(kind: SceneType, mut s: Solver) -> Solver {
 /// Builds the scene of `kind` with about `target` particles (its water in motion, see
 /// [`flow_speed`]).
 pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
-    if matches!(kind, SceneType::WaterBox | SceneType::SoilBox) {
-        let n = (target as f64).cbrt().round().max(6.0);
+    // Particles per axis of a box, and the spacing's scaling with the count, by dimension.
+    let root = |x: f64| if kind.is_plane() { x.sqrt() } else { x.cbrt() };
+    if kind.is_periodic_box() {
+        let n = root(target as f64).round().max(6.0);
         let (sc, _) = scenario::load_str(&box_text(kind, BOX / n), "bench", &[])
             .map_err(|e| e.to_string())?;
         let cfl = sc.numerics.cfl;
@@ -172,7 +243,7 @@ pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
         if (n as f64 / target as f64 - 1.0).abs() < 0.1 {
             break;
         }
-        spacing *= (n as f64 / target as f64).cbrt();
+        spacing *= root(n as f64 / target as f64);
     }
     let (scene, cfl) = scene.ok_or("no scene")?;
     Solver::new(scene, cfl, None).map(|s| set_in_motion(kind, s))
@@ -409,7 +480,7 @@ pub fn checks(rows: &[Row], threads: usize) -> String {
     }
     for kind in SceneType::ALL {
         if let Some(x) = spread(rows, kind, threads) {
-            let periodic = matches!(kind, SceneType::WaterBox | SceneType::SoilBox);
+            let periodic = kind.is_periodic_box();
             line(
                 format!(
                     "{}: cost per particle-step within 20 % over the sizes",

@@ -45,8 +45,8 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
     },
-    /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes at several
-    /// sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
+    /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes,
+    /// and plane (2D) dam break and boxes, at several sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
     /// rounds, the fastest kept; a table and its checks against the performance targets, also
     /// written to OUT/bench.csv and OUT/bench.md.
     Bench {

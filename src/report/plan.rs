@@ -83,34 +83,33 @@ pub struct Study {
     pub methods: Vec<(String, Vec<(f64, RunSpec)>)>,
 }
 
-/// A slab periodic along z whose thickness is 8 spacings.
-fn slab(dx: f64, boxes: &[(&str, [f64; 2])]) -> Vec<String> {
+/// The spacing and `[x, y]` geometry overrides of a plane study run.
+fn plane(dx: f64, boxes: &[(&str, [f64; 2])]) -> Vec<String> {
     let mut v = vec![s("numerics.spacing", dx)];
     for (key, xy) in boxes {
-        v.push(s(key, format!("[{},{},{}]", xy[0], xy[1], 8.0 * dx)));
+        v.push(s(key, format!("[{},{}]", xy[0], xy[1])));
     }
     v
 }
 
 pub fn studies(paper: bool) -> Vec<Study> {
-    // The column is 0.2 x 0.5 m: spacings that divide both. (The 1 cm column of the scenario
-    // file costs about 10 min at h = 1.2 Δd and more at 1.5 Δd, so it is a `--paper` point.)
+    // Spacings that divide the 0.2 x 0.5 m column.
     let hydro: Vec<f64> = if paper {
-        vec![1.0 / 30.0, 1.0 / 40.0, 1.0 / 60.0, 1.0 / 100.0]
+        vec![0.02, 0.01, 0.005, 0.0025]
     } else {
-        vec![1.0 / 30.0, 1.0 / 40.0, 1.0 / 60.0]
+        vec![0.02, 0.01, 0.005]
     };
+    // a / n.
     let dam: Vec<f64> = if paper {
-        vec![5.0, 7.0, 10.0, 20.0]
+        vec![10.0, 20.0, 40.0, 80.0]
     } else {
-        vec![5.0, 7.0, 10.0]
+        vec![10.0, 20.0, 40.0]
     };
-    // Spacings that divide the 0.2 x 0.1 m column; 0.67 cm (about 4 min per run) and 5 mm are
-    // `--paper` points, to keep the default report well under an hour.
+    // Spacings that divide the 0.2 x 0.1 m column; 2 mm is the paper's, 1 mm a `--paper` point.
     let soil: Vec<f64> = if paper {
-        vec![0.025, 0.02, 0.01, 1.0 / 150.0, 0.005]
+        vec![0.01, 0.005, 0.004, 0.002, 0.001]
     } else {
-        vec![0.025, 0.02, 0.01]
+        vec![0.01, 0.005, 0.004]
     };
     let body: Vec<f64> = if paper {
         vec![0.15, 0.1, 0.075, 0.05]
@@ -123,42 +122,43 @@ pub fn studies(paper: bool) -> Vec<Study> {
             scenario: "hydrostatic-column",
             error_metric: "pressure_l2_error",
             error_label: "pressure L2 error (-)",
-            // The packing of the file (fcc) at two smoothing lengths, and the cubic lattice.
-            methods: [("fcc", 1.2), ("fcc", 1.5), ("cubic", 1.2)]
+            // The file's hexagonal packing with and without the Bonet-Lok gradient correction,
+            // and the square lattice.
+            methods: [("fcc", "bonet-lok"), ("fcc", "none"), ("cubic", "none")]
                 .iter()
-                .map(|&(lattice, hf)| {
+                .map(|&(lattice, correction)| {
                     let runs = hydro
                         .iter()
                         .map(|&dx| {
-                            let mut sets = slab(
+                            let mut sets = plane(
                                 dx,
-                                &[
-                                    ("domain.max", [0.3, 0.7]),
-                                    ("blocks.0.max", [0.2, 0.5]),
-                                    ("walls.0.max", [0.2, 0.6]),
-                                ],
+                                &[("domain.min", [-0.1, -0.1]), ("domain.max", [0.3, 0.7])],
                             );
-                            sets.push(s("numerics.h_factor", hf));
-                            sets.push("domain.min=[-0.1,-0.1,0.0]".into());
                             sets.push(format!("blocks.0.lattice={lattice}"));
+                            sets.push(format!("materials.0.gradient_correction={correction}"));
                             (
                                 dx,
                                 RunSpec::new(
                                     "hydrostatic-column",
-                                    &format!("{lattice}-h{hf}-dd{dx:.5}"),
+                                    &format!("{lattice}-{correction}-dd{dx:.5}"),
                                     &sets,
                                 ),
                             )
                         })
                         .collect();
-                    (format!("{lattice}, h = {hf} Δd"), runs)
+                    let packing = if lattice == "fcc" {
+                        "hexagonal"
+                    } else {
+                        "square"
+                    };
+                    (format!("{packing}, correction {correction}"), runs)
                 })
                 .collect(),
         },
         Study {
             scenario: "dam-break",
-            error_metric: "front_rms_rel_error",
-            error_label: "front RMS relative error (-)",
+            error_metric: "front_rms_rel_error_offset",
+            error_label: "front RMS relative error, fitted clock offset (-)",
             methods: ["fourtakas", "none"]
                 .iter()
                 .map(|&diff| {
@@ -166,15 +166,7 @@ pub fn studies(paper: bool) -> Vec<Study> {
                         .iter()
                         .map(|&n| {
                             let dx = a / n;
-                            let mut sets = slab(
-                                dx,
-                                &[
-                                    ("domain.max", [0.52, 0.40]),
-                                    ("blocks.0.max", [a, 2.0 * a]),
-                                    ("walls.0.max", [8.0 * a, 0.2]),
-                                ],
-                            );
-                            sets.push("domain.min=[-0.05,-0.05,0.0]".into());
+                            let mut sets = plane(dx, &[]);
                             sets.push(s("materials.0.diffusion", format!("\"{diff}\"")));
                             (
                                 dx,
@@ -196,15 +188,10 @@ pub fn studies(paper: bool) -> Vec<Study> {
                     let runs = soil
                         .iter()
                         .map(|&dx| {
-                            let mut sets = slab(
+                            let mut sets = plane(
                                 dx,
-                                &[
-                                    ("domain.max", [0.7, 0.2]),
-                                    ("blocks.0.max", [0.2, 0.1]),
-                                    ("walls.0.max", [0.6, 0.15]),
-                                ],
+                                &[("domain.min", [-0.04, -0.04]), ("domain.max", [0.65, 0.2])],
                             );
-                            sets.push("domain.min=[-0.08,-0.08,0.0]".into());
                             sets.push(s("materials.0.dp_fit", format!("\"{fit}\"")));
                             (
                                 dx,
@@ -236,48 +223,44 @@ pub fn studies(paper: bool) -> Vec<Study> {
 
 /// One cell of the stability matrix.
 pub struct Case {
-    pub group: &'static str,
+    pub group: String,
     pub label: String,
     pub spec: RunSpec,
 }
 
 /// The stability matrix: stiff and extreme cases, each for a short simulated time.
 pub fn stability() -> Vec<Case> {
+    // The plane collapse at Δd 1 cm, run to rest (the bars stop by about 0.7 s).
     let collapse = |tag: String, extra: Vec<String>| {
-        let mut sets = slab(
+        let mut sets = plane(
             0.01,
-            &[
-                ("domain.max", [0.7, 0.2]),
-                ("blocks.0.max", [0.2, 0.1]),
-                ("walls.0.max", [0.6, 0.15]),
-            ],
+            &[("domain.min", [-0.04, -0.04]), ("domain.max", [0.65, 0.2])],
         );
-        sets.push("domain.min=[-0.08,-0.08,0.0]".into());
-        sets.push("numerics.end_time=0.05".into());
-        sets.push("numerics.output_interval=0.005".into());
+        sets.push("numerics.end_time=1.0".into());
+        sets.push("numerics.output_interval=0.01".into());
         sets.push("numerics.snapshot_interval=0".into());
         sets.extend(extra);
         RunSpec::new("soil-collapse", &format!("stability-{tag}"), &sets)
     };
+    const COLLAPSE: &str = "(plane soil-collapse, dd 1 cm, 1 s: to rest)";
     let mut v = Vec::new();
-    for e in [1e5, 1e6, 1e7, 1e8, 1e9] {
+    for e in [1e5, 1e6, 1e7, 1e8, 1e9, 1e10] {
         v.push(Case {
-            group: "soil Young's modulus (soil-collapse, dd 1 cm, 0.05 s)",
+            group: format!("soil Young's modulus {COLLAPSE}"),
             label: format!("E = {e:.0e} Pa"),
             spec: collapse(format!("E{e:.0e}"), vec![s("materials.0.young_modulus", e)]),
         });
     }
     for cfl in [0.05, 0.1, 0.2, 0.5, 1.0] {
         v.push(Case {
-            group: "CFL number (soil-collapse, dd 1 cm, 0.05 s)",
+            group: format!("CFL number {COLLAPSE}"),
             label: format!("CFL = {cfl}"),
             spec: collapse(format!("cfl{cfl}"), vec![s("numerics.cfl", cfl)]),
         });
     }
-    for phi in [0.0, 15.0, 30.0, 45.0] {
+    for phi in [0.0, 15.0, 30.0, 45.0, 50.0] {
         v.push(Case {
-            group:
-                "friction angle (soil-collapse, dd 1 cm, 0.05 s; cohesion 0, but 1 kPa at 0 deg)",
+            group: format!("friction angle {COLLAPSE}; cohesion 0, but 1 kPa at 0 deg"),
             label: format!("phi = {phi} deg"),
             spec: collapse(
                 format!("phi{phi}"),
@@ -291,11 +274,30 @@ pub fn stability() -> Vec<Case> {
     }
     for c in [0.0, 1e3, 1e4, 1e5] {
         v.push(Case {
-            group: "cohesion (soil-collapse, dd 1 cm, 0.05 s; artificial stress on if cohesive)",
+            group: format!("cohesion {COLLAPSE}; artificial stress on if cohesive"),
             label: format!("C = {c:.0e} Pa"),
             spec: collapse(format!("C{c:.0e}"), vec![s("materials.0.cohesion", c)]),
         });
     }
+    v.push(Case {
+        group: "a column ten times taller (plane soil-collapse, 0.2 x 1 m, dd 1 cm, 2 s)".into(),
+        label: "H = 1 m".into(),
+        spec: {
+            let mut spec = collapse(
+                "tall".into(),
+                plane(
+                    0.01,
+                    &[
+                        ("domain.max", [2.6, 1.1]),
+                        ("blocks.0.max", [0.2, 1.0]),
+                        ("walls.0.max", [2.5, 1.05]),
+                    ],
+                ),
+            );
+            spec.sets.push("numerics.end_time=2.0".into());
+            spec
+        },
+    });
     let body = |tag: String, variant: &str, extra: Vec<String>| {
         let mut spec = resting_body(variant, 0.15);
         spec.tag = format!("stability-{tag}-{variant}");
@@ -308,7 +310,7 @@ pub fn stability() -> Vec<Case> {
     for ratio in [0.1, 0.5, 1.0, 2.0, 10.0] {
         for variant in ["paper", "recommended"] {
             v.push(Case {
-                group: "body-to-soil density ratio (resting-body, dd 0.15 m, 0.5 s)",
+                group: "body-to-soil density ratio (resting-body, dd 0.15 m, 0.5 s)".into(),
                 label: format!("{ratio} ({variant})"),
                 spec: body(
                     format!("rho{ratio}"),
@@ -321,7 +323,7 @@ pub fn stability() -> Vec<Case> {
     for speed in [10.0, 30.0] {
         for variant in ["paper", "recommended"] {
             v.push(Case {
-                group: "high-speed impact (body dropped into the bed, dd 0.15 m, 0.5 s)",
+                group: "high-speed impact (body dropped into the bed, dd 0.15 m, 0.5 s)".into(),
                 label: format!("{speed} m/s ({variant})"),
                 spec: body(
                     format!("v{speed}"),

@@ -284,6 +284,7 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
     let mut table = String::from("| method | Δd (m) | particles | wall (s) | error | order in Δd | order in wall time |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     let (mut by_wall, mut by_dx) = (Vec::new(), Vec::new());
     let mut used = Vec::new();
+    let mut uncertainty = String::from("| method | three finest Δd (m) | observed order | Richardson-extrapolated | GCI of the finest |\n| --- | --- | --- | --- | --- |\n");
     for (method, list) in &st.methods {
         let mut pts = Vec::new();
         for (dx, spec) in list {
@@ -304,6 +305,25 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
         let walls: Vec<f64> = pts.iter().map(|p| p.2).collect();
         let errs: Vec<f64> = pts.iter().map(|p| p.3).collect();
         let (p_dx, p_wall) = (slope(&dxs, &errs), slope(&walls, &errs));
+        let mut finest = dxs.clone();
+        finest.sort_by(|a, b| a.total_cmp(b));
+        let finest: Vec<String> = finest.iter().take(3).map(|d| format!("{d:.4}")).collect();
+        let pairs: Vec<(f64, f64)> = dxs.iter().copied().zip(errs.iter().copied()).collect();
+        let _ = match super::gci::estimate(&pairs) {
+            Ok(g) => writeln!(
+                uncertainty,
+                "| {method} | {} | {:.2} | {:.3e} | {:.1} % |",
+                finest.join(", "),
+                g.order,
+                g.extrapolated,
+                100.0 * g.gci_fine
+            ),
+            Err(why) => writeln!(
+                uncertainty,
+                "| {method} | {} | {why} | | |",
+                finest.join(", ")
+            ),
+        };
         for (k, p) in pts.iter().enumerate() {
             let orders = if k == 0 {
                 format!("{p_dx:.2} | {p_wall:.2}")
@@ -363,6 +383,13 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
             &caption(&used, &format!("{} of `{}` against the wall time of the run (2 threads; the report's runs may share the machine with other work, so times are indicative) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
         ),
         Item::table(&format!("Convergence — {}", st.scenario), &table),
+        Item::table(
+            &format!(
+                "Discretisation uncertainty — {} (Richardson and Roache's GCI, Celik et al. 2008)",
+                st.scenario
+            ),
+            &uncertainty,
+        ),
     ])
 }
 
