@@ -68,7 +68,7 @@ fn every_report_figure_renders_from_a_tiny_run() {
         methods: vec![("PMS paper".into(), vec![(0.15, spec.clone())])],
     };
     let case = Case {
-        group: "tiny",
+        group: "tiny".into(),
         label: "case".into(),
         spec: spec.clone(),
     };
