@@ -21,6 +21,7 @@ macro_rules! note {
 }
 
 pub mod bench;
+pub mod cli;
 pub mod compare;
 pub mod io;
 pub mod kernels;

@@ -6,6 +6,7 @@ mod body_coupling;
 mod common;
 mod conservation;
 mod determinism;
+mod docs_pages;
 mod fuzz_input;
 mod gradient_correction;
 mod kernel;

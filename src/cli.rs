@@ -1,0 +1,117 @@
+//! The command line, as the binary parses it (here so that tests can parse the commands the
+//! documentation shows with the same parser).
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "sphpms",
+    version,
+    about = "SPH + PMS validation harness (water, soil, rigid bodies)"
+)]
+pub struct Cli {
+    /// Worker threads (default: all cores, for `bench` 2; results are identical for any count).
+    #[arg(long, global = true)]
+    pub threads: Option<usize>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// List the canonical scenarios.
+    List,
+    /// Run one scenario: a name from `list` or a path to a .toml file.
+    Scenario {
+        name: String,
+        /// Output folder (default reports/<scenario>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a parameter of the file: dotted.key=value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// PMS variant for every body of the scene (see `compare-variants`).
+        #[arg(long)]
+        variant: Option<String>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Continue the interrupted run whose checkpoint is in this folder (the outputs go
+        /// there too); give the same scenario and --set values as the first run.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
+    },
+    /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes,
+    /// and plane (2D) dam break and boxes, at several sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
+    /// rounds, the fastest kept; a table and its checks against the performance targets, also
+    /// written to OUT/bench.csv and OUT/bench.md.
+    Bench {
+        /// Approximate particle counts of the scenes.
+        #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
+        sizes: Vec<usize>,
+        /// Timed steps per measurement, at every size (at least 10).
+        #[arg(long, default_value_t = 20)]
+        steps: u64,
+        /// Steps run before the timed ones (a soil flow's step gets dearer as its lattice
+        /// disorders: about 100 steps reach the steady cost).
+        #[arg(long, default_value_t = crate::bench::WARMUP)]
+        warmup: u64,
+        /// Rounds over every measurement; a row keeps its fastest run (and shows the median):
+        /// on a shared machine, other loads only ever slow a run down.
+        #[arg(long, default_value_t = 3)]
+        rounds: usize,
+        /// Output folder.
+        #[arg(long, default_value = "reports/bench")]
+        out: PathBuf,
+    },
+    /// Regenerate every figure and table of the report into reports/ (index.md, index.html),
+    /// reusing saved runs whose parameters and code are unchanged.
+    Report {
+        /// Add the paper resolutions (much longer).
+        #[arg(long)]
+        paper: bool,
+        /// Run every simulation afresh.
+        #[arg(long)]
+        rerun: bool,
+        /// Output folder.
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Only check that every run's parameters are valid, then list the runs.
+        #[arg(long)]
+        check: bool,
+        /// Run nothing: render from the runs already saved (missing ones are left out).
+        #[arg(long, conflicts_with = "rerun")]
+        render_only: bool,
+    },
+    /// Run the stability matrix (stiff and extreme cases, short runs) and print it; the runs
+    /// are saved and shared with `report`.
+    Stability {
+        /// Run every case afresh.
+        #[arg(long)]
+        rerun: bool,
+        /// Output folder (runs in OUT/runs, the table in OUT/figures/stability.csv).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
+    /// One measurement of `bench`, in its own process (prints one CSV row).
+    #[command(hide = true)]
+    BenchOne {
+        scene: String,
+        size: usize,
+        steps: u64,
+        threads: usize,
+        #[arg(default_value_t = crate::bench::WARMUP)]
+        warmup: u64,
+    },
+    /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
+    CompareVariants {
+        name: String,
+        /// Output folder (default reports/<scenario>/variants/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a parameter of the file: dotted.key=value (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+}
