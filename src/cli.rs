@@ -83,6 +83,10 @@ pub enum Command {
         /// Run nothing: render from the runs already saved (missing ones are left out).
         #[arg(long, conflicts_with = "rerun")]
         render_only: bool,
+        /// Also write the report as DIR/validation.md with its figures as PNG in DIR/figures/
+        /// (for the repository's docs: `--publish docs`); the same runs give the same bytes.
+        #[arg(long, value_name = "DIR")]
+        publish: Option<PathBuf>,
     },
     /// Run the stability matrix (stiff and extreme cases, short runs) and print it; the runs
     /// are saved and shared with `report`.

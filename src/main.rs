@@ -64,6 +64,7 @@ fn main() -> ExitCode {
             out,
             check,
             render_only,
+            publish,
         } => {
             let specs = sphpms::report::all_specs(paper);
             if let Err(e) = sphpms::report::check_specs(&specs) {
@@ -81,6 +82,7 @@ fn main() -> ExitCode {
                 paper,
                 rerun,
                 render_only,
+                publish,
                 interrupt: Some(ctrl_c()),
             };
             match sphpms::report::report(&opts) {

@@ -24,6 +24,8 @@ pub struct ReportOptions {
     pub rerun: bool,
     /// Run nothing: render from the runs already saved (missing ones are left out).
     pub render_only: bool,
+    /// Also write `<publish>/validation.md` and its PNG figures (`page::publish`).
+    pub publish: Option<PathBuf>,
     /// Raised by Ctrl-C: the current run stops with a checkpoint (the next report resumes it).
     pub interrupt: Option<Arc<AtomicBool>>,
 }
@@ -149,6 +151,22 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
         start.elapsed().as_secs_f64(),
         if opts.paper { "paper (adds the finest resolutions; bodies at Δd = 0.05 m)" } else { "default (bodies at Δd = 0.1 m; `--paper` adds the seed's 0.05 m)" }
     );
+    if let Some(dir) = &opts.publish {
+        let command = format!(
+            "cargo run --release -- report{} --publish {}",
+            if opts.paper { " --paper" } else { "" },
+            dir.display()
+        );
+        let intro = format!(
+            "Written by `{command}` from {} runs of code version {}, at the {} resolution: every figure and table below, with the runs behind it. The same runs give the same page.",
+            runs.len(),
+            runs.first()
+                .map(|r| r.summary.version.clone())
+                .unwrap_or_else(crate::version::code_version),
+            if opts.paper { "paper" } else { "default" }
+        );
+        page::publish(dir, &intro, &sections)?;
+    }
     page::write(&opts.out, &intro, &sections)
 }
 

@@ -97,6 +97,49 @@ fn md_table_to_html(md: &str) -> String {
 }
 
 /// Writes `index.md` and `index.html` into `out`; returns the path of `index.md`.
+/// The report as `<dir>/validation.md` for a forge to show: the same sections, figures as the
+/// PNGs copied to `<dir>/figures/` (no SVG, to keep the repository small), and nothing that
+/// depends on when it was made. Returns the page's path.
+pub fn publish(
+    dir: &Path,
+    intro: &str,
+    sections: &[(String, Vec<Item>)],
+) -> Result<PathBuf, String> {
+    let figures = dir.join("figures");
+    crate::io::ensure_writable(&figures, 0)?;
+    let mut md = format!("# Validation\n\n{intro}\n");
+    for (section, items) in sections {
+        let _ = writeln!(md, "\n## {section}");
+        for it in items {
+            let _ = write!(md, "\n### {}\n\n", it.title);
+            match &it.body {
+                Body::Figure(stem) => {
+                    let png = stem.with_extension("png");
+                    let name = png
+                        .file_name()
+                        .map(|n| n.to_string_lossy().to_string())
+                        .unwrap_or_default();
+                    std::fs::read(&png)
+                        .and_then(|b| crate::io::atomic_write(&figures.join(&name), &b))
+                        .map_err(|e| format!("{}: {e}", png.display()))?;
+                    let _ = write!(md, "![{}](figures/{name})\n\n", it.title);
+                }
+                Body::Table(t) | Body::HtmlTable { md: t, .. } => {
+                    md.push_str(t);
+                    md.push('\n');
+                }
+            }
+            if !it.caption.is_empty() {
+                let _ = writeln!(md, "{}", it.caption);
+            }
+        }
+    }
+    let page = dir.join("validation.md");
+    crate::io::atomic_write(&page, md.as_bytes())
+        .map_err(|e| format!("{}: {e}", page.display()))?;
+    Ok(page)
+}
+
 pub fn write(out: &Path, intro: &str, sections: &[(String, Vec<Item>)]) -> Result<PathBuf, String> {
     let mut md = format!("# Report\n\n{intro}\n");
     let mut html = format!(

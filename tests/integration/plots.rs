@@ -107,4 +107,21 @@ fn every_report_figure_renders_from_a_tiny_run() {
         html.contains("<img src=\"figures/fig4_resting_body_variants.png\"")
             && html.contains("background:")
     );
+    // The published page names only figures it copied, and the same runs give the same bytes.
+    let docs = root.join("docs");
+    let page = page::publish(&docs, "tiny report", &sections).unwrap();
+    let first = std::fs::read(&page).unwrap();
+    let text = String::from_utf8(first.clone()).unwrap();
+    let named: Vec<&str> = text
+        .split("](figures/")
+        .skip(1)
+        .filter_map(|r| r.split(')').next())
+        .collect();
+    assert!(named.len() >= 5, "{named:?}");
+    for n in &named {
+        assert!(docs.join("figures").join(n).is_file(), "{n} not copied");
+    }
+    assert!(!text.contains(".svg"));
+    page::publish(&docs, "tiny report", &sections).unwrap();
+    assert!(std::fs::read(&page).unwrap() == first);
 }
