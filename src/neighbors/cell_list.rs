@@ -317,7 +317,7 @@ impl CellList {
     // per range rather than a test per candidate), so that the compiler inlines the pair
     // physics into the scan and keeps its sums in registers: 1.4 times faster than with the
     // closure called from two instantiations. (Compacting the candidates into a buffer without
-    // a branch first was tried: slower; so was cutting the stencil to the sphere.)
+    // a branch first measures slower; so does cutting the stencil to the sphere.)
     #[inline(always)]
     fn scan<T: Located>(
         &self,

@@ -1,10 +1,10 @@
 //! The time loop's engine. One step runs these stages, in order (symplectic Euler: kick, drift,
-//! then the density with the *new* velocity; an early version updated the density with the
-//! old velocity, which integrates the density-velocity acoustic oscillation by forward Euler
-//! and made a hydrostatic column blow up):
+//! then the density with the *new* velocity; the density advanced with the old velocity would
+//! integrate the density-velocity acoustic oscillation by forward Euler, which makes a
+//! hydrostatic column blow up):
 //! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
 //! 2. sort particles by cell (counting sort) and rebuild the cell list: soil scenes every step,
-//!    water scenes only when their Verlet lists no longer hold (`neighbors::verlet_list`), and
+//!    water scenes only when their Verlet lists stop holding (`neighbors::verlet_list`), and
 //!    then with the lists;
 //! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
 //!    (soil) and ghost velocity of every wall particle, gathered from the medium; then the
