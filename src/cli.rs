@@ -1,7 +1,7 @@
 //! The command line, as the binary parses it (here so that tests can parse the commands the
 //! documentation shows with the same parser).
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -41,6 +41,11 @@ pub enum Command {
         /// there too); give the same scenario and --set values as the first run.
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
+        /// The --out folder is an entry of a run cache shared by several processes (the lines
+        /// of `plan`): a finished run there is kept and nothing runs; a run another process is
+        /// making is waited for; an interrupted one is resumed from its checkpoint.
+        #[arg(long, requires = "out")]
+        cached: bool,
     },
     /// Speed of a step: water dam break, soil, soil-with-body and periodic water and soil boxes,
     /// and plane (2D) dam break and boxes, at several sizes, on the --threads count (default 2) and on 1 thread; each measurement repeated in
@@ -88,6 +93,25 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         publish: Option<PathBuf>,
     },
+    /// A parameter study: the scenario over the product of --grid values (or the rows of
+    /// --cases), each run kept in the run cache (OUT/runs); the table sweep.csv and figures go to
+    /// OUT/sweeps/NAME/.
+    Sweep {
+        #[command(flatten)]
+        args: SweepArgs,
+        /// Output folder (runs in OUT/runs, the sweep in OUT/sweeps/NAME).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+        /// Run nothing: gather the runs already in the cache (made by `plan sweep` lines).
+        #[arg(long)]
+        render_only: bool,
+    },
+    /// Print the runs of a report or a sweep as independent command lines, one per line, for
+    /// any scheduler (`xargs -P`, GNU parallel, a Slurm array: contrib/slurm/plan-array.sbatch).
+    Plan {
+        #[command(subcommand)]
+        what: PlanWhat,
+    },
     /// Run the stability matrix (stiff and extreme cases, short runs) and print it; the runs
     /// are saved and shared with `report`.
     Stability {
@@ -117,5 +141,53 @@ pub enum Command {
         /// Override a parameter of the file: dotted.key=value (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+    },
+}
+
+/// The study of `sweep` and `plan sweep`.
+#[derive(Args, Clone, Debug)]
+pub struct SweepArgs {
+    /// A scenario name from `list` or a path to a .toml file.
+    pub scenario: String,
+    /// A swept key and its values: KEY=V1,V2,... (repeatable; the product is run). Values are
+    /// TOML, as for --set (arrays in brackets: `blocks.0.max=[0.2,0.1],[0.3,0.1]`).
+    #[arg(long = "grid", value_name = "KEY=V1,V2,...")]
+    pub grids: Vec<String>,
+    /// A CSV file of cases instead of grids: a header of keys, then one row of values per run.
+    #[arg(long, value_name = "FILE")]
+    pub cases: Option<PathBuf>,
+    /// Override a parameter of every run: dotted.key=value (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// PMS variant for every body of every run.
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Metrics of summary.json to tabulate and plot (default: all).
+    #[arg(long, value_delimiter = ',', value_name = "M1,M2,...")]
+    pub metrics: Vec<String>,
+    /// Name of the sweep's folder (default: the scenario and the swept keys).
+    #[arg(long)]
+    pub name: Option<String>,
+}
+
+/// What `plan` prints.
+#[derive(Subcommand)]
+pub enum PlanWhat {
+    /// The report's runs.
+    Report {
+        /// The paper resolutions too.
+        #[arg(long)]
+        paper: bool,
+        /// The cache folder the lines write into (as `report --out`).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
+    /// A sweep's runs (the arguments of `sweep`).
+    Sweep {
+        #[command(flatten)]
+        args: SweepArgs,
+        /// The cache folder the lines write into (as `sweep --out`).
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
     },
 }

@@ -35,4 +35,5 @@ pub mod rigid;
 pub mod runner;
 pub mod scenario;
 pub mod solver;
+pub mod sweep;
 pub mod version;

@@ -1,7 +1,7 @@
 //! Command line: parse, call the runner, print errors as one line.
 
 use clap::Parser;
-use sphpms::cli::{Cli, Command};
+use sphpms::cli::{Cli, Command, PlanWhat, SweepArgs};
 use sphpms::{runner, scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,15 +35,25 @@ fn main() -> ExitCode {
             variant,
             quiet,
             resume,
+            cached,
         } => {
             let mut sets = sets;
             if let Some(v) = variant {
                 sets.push(format!("variant={v}"));
             }
+            if cached {
+                return run_cached(&name, out.unwrap_or_default(), &sets, quiet);
+            }
             let resuming = resume.is_some();
             run_scenario(&name, resume.or(out), &sets, quiet, resuming)
         }
         Command::CompareVariants { name, out, sets } => compare_variants(&name, out, &sets),
+        Command::Sweep {
+            args,
+            out,
+            render_only,
+        } => sweep(&args, &out, render_only),
+        Command::Plan { what } => plan(what),
         Command::Bench {
             sizes,
             steps,
@@ -293,6 +303,97 @@ fn ctrl_c() -> Arc<AtomicBool> {
         sphpms::note!("\ninterrupt: stopping at the end of this step (Ctrl-C again to quit now)");
     });
     interrupt
+}
+
+/// The sweep of the command line's arguments, checked; errors are input errors (exit 2).
+fn sweep_of(args: &SweepArgs) -> Result<sphpms::sweep::Sweep, String> {
+    let mut sets = args.sets.clone();
+    if let Some(v) = &args.variant {
+        sets.push(format!("variant={v}"));
+    }
+    let s = sphpms::sweep::Sweep::new(
+        &args.scenario,
+        &args.grids,
+        args.cases.as_deref(),
+        &sets,
+        &args.metrics,
+        args.name.as_deref(),
+    )?;
+    s.check()?;
+    Ok(s)
+}
+
+fn sweep(args: &SweepArgs, out: &std::path::Path, render_only: bool) -> ExitCode {
+    let s = match sweep_of(args) {
+        Ok(s) => s,
+        Err(e) => {
+            sphpms::note!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match sphpms::sweep::run(&s, out, render_only) {
+        Ok(dir) => {
+            sphpms::say!("sweep written to {}", dir.join("sweep.csv").display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            sphpms::note!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn plan(what: PlanWhat) -> ExitCode {
+    let (specs, out) = match what {
+        PlanWhat::Report { paper, out } => {
+            let specs = sphpms::report::all_specs(paper);
+            if let Err(e) = sphpms::report::check_specs(&specs) {
+                sphpms::note!("error: {e}");
+                return ExitCode::from(2);
+            }
+            (specs, out)
+        }
+        PlanWhat::Sweep { args, out } => match sweep_of(&args) {
+            Ok(s) => (s.specs(), out),
+            Err(e) => {
+                sphpms::note!("error: {e}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    for spec in &specs {
+        match sphpms::sweep::plan_line(&out.join("runs"), spec) {
+            Ok(line) => sphpms::say!("{line}"),
+            Err(e) => {
+                sphpms::note!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// `scenario --cached`: runs (or resumes) the entry `out` of a shared run cache under its
+/// claim, or does nothing if it is finished.
+fn run_cached(name: &str, out: PathBuf, sets: &[String], quiet: bool) -> ExitCode {
+    if let Err(e) = scenario::find_scenario(name).and_then(|p| scenario::load(&p, sets)) {
+        sphpms::note!("error: {e}");
+        return ExitCode::from(2);
+    }
+    match sphpms::report::claim::claim(&out) {
+        Ok(None) => {
+            sphpms::say!("finished run already in {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Ok(Some(_claim)) => {
+            let resume = out.join(sphpms::io::checkpoint::FILE).exists();
+            run_scenario(name, Some(out), sets, quiet, resume)
+        }
+        Err(e) => {
+            sphpms::note!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
 }
 
 fn run_scenario(

@@ -6,9 +6,17 @@ use std::collections::BTreeMap;
 /// A named measurement with its unit.
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Metric {
+    /// JSON has no NaN: a metric that could not be measured is written `null` and read back
+    /// as NaN.
+    #[serde(deserialize_with = "nan_if_null")]
     pub value: f64,
     pub unit: String,
     pub description: String,
+}
+
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl Metric {

@@ -1,5 +1,6 @@
 //! The report: every figure and table of the seed study and of the validation, regenerated
 //! from saved runs (`runs`), into `reports/index.md` and `reports/index.html`.
+pub mod claim;
 pub mod gci;
 pub mod page;
 pub mod plan;

@@ -484,3 +484,152 @@ where
         .map_err(|e| e.to_string())?;
     Ok(())
 }
+
+/// A table of values over two swept keys, drawn as coloured cells with the values in them.
+#[derive(Clone, Debug)]
+pub struct HeatMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_levels: Vec<String>,
+    pub y_levels: Vec<String>,
+    /// `cells[y][x]`; NaN is drawn grey and written "-".
+    pub cells: Vec<Vec<f64>>,
+}
+
+/// Colour of `t` in [0, 1], from blue through white to red.
+fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let mix = |a: f64, b: f64, s: f64| (a + (b - a) * s).round() as u8;
+    if t < 0.5 {
+        let s = t / 0.5;
+        RGBColor(
+            mix(59.0, 247.0, s),
+            mix(76.0, 247.0, s),
+            mix(192.0, 247.0, s),
+        )
+    } else {
+        let s = (t - 0.5) / 0.5;
+        RGBColor(
+            mix(247.0, 180.0, s),
+            mix(247.0, 4.0, s),
+            mix(247.0, 38.0, s),
+        )
+    }
+}
+
+fn draw_heat_map<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    map: &HeatMap,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (nx, ny) = (map.x_levels.len().max(1), map.y_levels.len().max(1));
+    let finite: Vec<f64> = map
+        .cells
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let (lo, hi) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&map.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)
+        .map_err(|e| e.to_string())?;
+    let (xl, yl) = (map.x_levels.clone(), map.y_levels.clone());
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nx * 2 + 1)
+        .y_labels(ny * 2 + 1)
+        .x_label_formatter(&|v| level_label(&xl, *v))
+        .y_label_formatter(&|v| level_label(&yl, *v))
+        .x_desc(&map.x_label)
+        .y_desc(&map.y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (j, row) in map.cells.iter().enumerate() {
+        for (i, &v) in row.iter().enumerate() {
+            let colour = if v.is_finite() {
+                diverging(if hi > lo { (v - lo) / (hi - lo) } else { 0.5 })
+            } else {
+                RGBColor(200, 200, 200)
+            };
+            let (x, y) = (i as f64, j as f64);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x, y), (x + 1.0, y + 1.0)],
+                    colour.filled(),
+                )))
+                .map_err(|e| e.to_string())?;
+            let text = if v.is_finite() {
+                format!("{v:.3e}")
+            } else {
+                "-".into()
+            };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (x + 0.5, y + 0.5),
+                    ("sans-serif", 14).into_font().color(&BLACK).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Center,
+                        ),
+                    ),
+                )))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// The level at the centre of a cell (`k + 0.5`), empty elsewhere.
+fn level_label(levels: &[String], v: f64) -> String {
+    let k = (v - 0.5).round();
+    if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+        levels.get(k as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
+/// Writes `<stem>.png` and `<stem>.svg` of a heat map, each atomically.
+pub fn write_heat_map(stem: &Path, map: &HeatMap) -> Result<(), String> {
+    register_font();
+    let (w, h) = (
+        (160 + 110 * map.x_levels.len().max(1)).max(640) as u32,
+        (140 + 60 * map.y_levels.len().max(1)).max(480) as u32,
+    );
+    let png = stem.with_extension("png");
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    draw_heat_map(
+        BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
+        map,
+    )
+    .map_err(|e| format!("{}: {e}", png.display()))?;
+    let mut encoded = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut encoded)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+    crate::io::atomic_write(&png, &encoded).map_err(|e| format!("{}: {e}", png.display()))?;
+    let svg = stem.with_extension("svg");
+    let mut text = String::new();
+    draw_heat_map(
+        SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
+        map,
+    )
+    .map_err(|e| format!("{}: {e}", svg.display()))?;
+    crate::io::atomic_write(&svg, text.as_bytes()).map_err(|e| format!("{}: {e}", svg.display()))
+}

@@ -145,21 +145,18 @@ pub fn ensure_with(
     interrupt: Option<Arc<AtomicBool>>,
 ) -> Result<SavedRun, String> {
     let dir = run_dir(root, spec)?;
-    let done = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<Summary>(&t).ok())
-        .is_some_and(|s| !s.status.starts_with("interrupted"));
-    if done && !rerun {
-        return read_back(spec, &dir, false);
-    }
-    let resume = !rerun && dir.join(checkpoint::FILE).exists();
     if rerun {
         let _ = std::fs::remove_dir_all(&dir);
     }
+    // Another process may be running this entry: wait for it, or take over its stale claim.
+    let Some(_claim) = super::claim::claim(&dir)? else {
+        return read_back(spec, &dir, false);
+    };
+    let resume = dir.join(checkpoint::FILE).exists();
     let path = scenario::find_scenario(&spec.scenario).map_err(|e| e.to_string())?;
     let loaded = scenario::load(&path, &spec.sets).map_err(|e| e.to_string())?;
     crate::note!(
-        "report: {} {} ({}) ...",
+        "{} {} ({}) ...",
         if resume { "resuming" } else { "running" },
         spec.scenario,
         spec.tag

@@ -113,6 +113,10 @@ fn commands(text: &str) -> Vec<String> {
         }
     }
     let strip = |c: &str| {
+        // A shell redirection ends the command.
+        let c = [" > ", " < "]
+            .iter()
+            .fold(c, |c, r| c.split(r).next().unwrap_or(c));
         c.strip_prefix("cargo run --release -- ")
             .or_else(|| c.strip_prefix("sphpms "))
             .map(str::to_string)

@@ -19,5 +19,6 @@ mod robustness;
 mod scenarios;
 mod simd;
 mod soil;
+mod sweeps;
 mod verlet;
 mod water_rates;

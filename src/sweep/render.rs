@@ -1,0 +1,166 @@
+//! The gathered sweep: `sweep.csv` (one row per run) and figures, each metric against each
+//! swept key and, for two keys, a heat map with the values written in its cells.
+
+use super::Sweep;
+use crate::report::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
+use crate::report::runs::SavedRun;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// A CSV field, quoted when it holds a comma or a quote.
+fn field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The metrics to show: those asked for, else every metric of the first finished run.
+fn metrics(sweep: &Sweep, runs: &[Option<SavedRun>]) -> Vec<String> {
+    if !sweep.metrics.is_empty() {
+        return sweep.metrics.clone();
+    }
+    runs.iter()
+        .flatten()
+        .next()
+        .map(|r| r.summary.metrics.keys().cloned().collect())
+        .unwrap_or_default()
+}
+
+/// A swept value as a number for the axes, if it is one.
+fn number(v: &str) -> Option<f64> {
+    v.trim().parse::<f64>().ok().filter(|x| x.is_finite())
+}
+
+/// Writes `sweep.csv` and the figures into `dir`; run folders are given relative to `out`.
+pub fn write(
+    sweep: &Sweep,
+    runs: &[Option<SavedRun>],
+    out: &Path,
+    dir: &Path,
+) -> Result<(), String> {
+    crate::io::ensure_writable(dir, 0)?;
+    let metrics = metrics(sweep, runs);
+    let mut csv: Vec<String> = sweep.keys.iter().map(|k| field(k)).collect();
+    csv.extend(metrics.iter().map(|m| field(m)));
+    csv.extend(["status".into(), "wall_s".into(), "run".into()]);
+    let mut text = csv.join(",") + "\n";
+    for (values, run) in sweep.cases.iter().zip(runs) {
+        let mut row: Vec<String> = values.iter().map(|v| field(v)).collect();
+        match run {
+            Some(r) => {
+                row.extend(metrics.iter().map(|m| format!("{:e}", r.metric(m))));
+                row.push(field(&r.summary.status));
+                row.push(format!("{:.3}", r.summary.timing.wall_s));
+                let rel = r.dir.strip_prefix(out).unwrap_or(&r.dir);
+                row.push(field(&rel.display().to_string()));
+            }
+            None => {
+                row.extend(metrics.iter().map(|_| "NaN".to_string()));
+                row.extend(["missing".into(), "NaN".into(), String::new()]);
+            }
+        }
+        text += &(row.join(",") + "\n");
+    }
+    crate::io::atomic_write(&dir.join("sweep.csv"), text.as_bytes())
+        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    for m in &metrics {
+        figures(sweep, runs, m, dir)?;
+    }
+    Ok(())
+}
+
+/// The values of key `k` over the cases, in first-seen order.
+fn levels(sweep: &Sweep, k: usize) -> Vec<String> {
+    let mut seen = BTreeSet::new();
+    sweep
+        .cases
+        .iter()
+        .map(|c| c[k].clone())
+        .filter(|v| seen.insert(v.clone()))
+        .collect()
+}
+
+fn figures(
+    sweep: &Sweep,
+    runs: &[Option<SavedRun>],
+    metric: &str,
+    dir: &Path,
+) -> Result<(), String> {
+    let value = |i: usize| {
+        runs[i]
+            .as_ref()
+            .map(|r| r.metric(metric))
+            .unwrap_or(f64::NAN)
+    };
+    let stem = dir.join(metric.replace(['/', ' '], "_"));
+    let mut panels = Vec::new();
+    for (k, key) in sweep.keys.iter().enumerate() {
+        let lv = levels(sweep, k);
+        let x_of = |v: &str| {
+            if lv.iter().all(|l| number(l).is_some()) {
+                number(v).unwrap_or(f64::NAN)
+            } else {
+                lv.iter().position(|l| l == v).unwrap_or(0) as f64
+            }
+        };
+        // One line per combination of the other keys' values.
+        let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for (i, case) in sweep.cases.iter().enumerate() {
+            let others: Vec<String> = sweep
+                .keys
+                .iter()
+                .zip(case)
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .map(|(_, (kk, v))| format!("{kk} = {v}"))
+                .collect();
+            let label = if others.is_empty() {
+                metric.to_string()
+            } else {
+                others.join(", ")
+            };
+            let p = (x_of(&case[k]), value(i));
+            match lines.iter_mut().find(|l| l.0 == label) {
+                Some(l) => l.1.push(p),
+                None => lines.push((label, vec![p])),
+            }
+        }
+        let series = lines
+            .into_iter()
+            .map(|(label, mut pts)| {
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Series::line(&label, pts)
+            })
+            .collect();
+        panels.push((
+            Panel::new(&format!("{metric} against {key}"), key, metric, series),
+            Axes::Linear,
+        ));
+    }
+    write_grid(&stem, &panels, panels.len().min(2))?;
+    if sweep.keys.len() == 2 {
+        let (xs, ys) = (levels(sweep, 0), levels(sweep, 1));
+        let mut cells = vec![vec![f64::NAN; xs.len()]; ys.len()];
+        for (i, case) in sweep.cases.iter().enumerate() {
+            let (cx, cy) = (
+                xs.iter().position(|v| *v == case[0]).unwrap_or(0),
+                ys.iter().position(|v| *v == case[1]).unwrap_or(0),
+            );
+            cells[cy][cx] = value(i);
+        }
+        write_heat_map(
+            &dir.join(format!("{}_map", metric.replace(['/', ' '], "_"))),
+            &HeatMap {
+                title: format!("{metric} ({})", sweep.scenario),
+                x_label: sweep.keys[0].clone(),
+                y_label: sweep.keys[1].clone(),
+                x_levels: xs,
+                y_levels: ys,
+                cells,
+            },
+        )?;
+    }
+    Ok(())
+}
