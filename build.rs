@@ -1,9 +1,11 @@
 //! Embeds a fingerprint of the simulation code (FNV-1a over the files under `src/` that can
 //! change a run's outputs, `Cargo.toml` and `Cargo.lock`), so that checkpoints and saved runs
-//! from other code are recognised. Left out: the report and bench code and the command line
-//! (`src/report/`, `src/bench.rs`, `src/compare.rs`, `src/main.rs`), which render and drive
-//! runs but do not change them; plots made by a run's observers use `src/report/plot.rs`, so
-//! restyling a figure does not invalidate saved runs.
+//! from other code are recognised. Left out: the report, sweep and bench code and the command
+//! line (`src/report/`, `src/sweep/`, `src/bench.rs`, `src/compare.rs`, `src/main.rs`,
+//! `src/cli.rs`), which render and drive runs but do not change them (plots made by a run's
+//! observers use `src/report/plot.rs`, so restyling a figure does not invalidate saved runs);
+//! and the comment lines of the sources (`//`, `///`, `//!`), so that documenting the code
+//! does not either.
 
 use std::path::{Path, PathBuf};
 
@@ -26,13 +28,22 @@ fn main() {
     let excluded = |p: &PathBuf| {
         let s = p.to_string_lossy().replace('\\', "/");
         s.starts_with("src/report/")
-            || ["src/bench.rs", "src/compare.rs", "src/main.rs"].contains(&s.as_str())
+            || s.starts_with("src/sweep/")
+            || ["src/bench.rs", "src/compare.rs", "src/main.rs", "src/cli.rs"].contains(&s.as_str())
     };
     all.retain(|p| !excluded(p));
     all.sort();
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in &all {
-        let bytes = std::fs::read(p).unwrap_or_default();
+        let mut bytes = std::fs::read(p).unwrap_or_default();
+        if p.extension().is_some_and(|e| e == "rs") {
+            let text = String::from_utf8_lossy(&bytes);
+            bytes = text
+                .lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .flat_map(|l| l.bytes().chain(std::iter::once(b'\n')))
+                .collect();
+        }
         for b in p.to_string_lossy().bytes().chain(bytes) {
             h ^= b as u64;
             h = h.wrapping_mul(0x0100_0000_01b3);
