@@ -1,16 +1,6 @@
 //! The PMS variants. Each differs from `paper` (the seed's eqs. 9-12, kept exactly) in one idea:
 //!
-//! | variant | centre `X^{t+Δt}` | rotation | body density | motion from | medium-body pairs |
-//! | --- | --- | --- | --- | --- | --- |
-//! | `paper` | plain mean of provisional positions | linearised `ω × r Δt` | integrated | provisional particles | seed |
-//! | `mass-weighted` | mass-weighted mean (and mass-weighted `I_G`) | linearised | integrated | provisional particles | seed |
-//! | `momentum-centre` | `X^t + V Δt`, `V` = mean provisional momentum / mass | linearised | integrated | provisional particles | seed |
-//! | `exact-rotation` | plain mean | quaternion on a stored reference shape, `ω = I(t+Δt)⁻¹ L` | integrated | provisional particles | seed |
-//! | `density-reset` | plain mean | linearised | reset to the body density each step | provisional particles | seed |
-//! | `rigid-continuity` | plain mean | linearised | integrated with the *rigid* velocities (correction before the continuity pass) | provisional particles | seed |
-//! | `newton-euler` | `X += V Δt`, `V += F/M Δt` | quaternion, `L += τ Δt` in the world frame, `ω = I(t+Δt)⁻¹ L` | integrated | sum of forces and torques | seed |
-//! | `interface` | plain mean | linearised | integrated | provisional particles | interface |
-//! | `recommended` | momentum | quaternion | integrated with the rigid velocities | provisional particles | interface |
+//! The table of what each changes is in docs/method.md ("The PMS variants").
 //!
 //! Medium-body pairs (`Coupling`): `seed` computes the body's particles as a medium of the
 //! body's own density, so that a medium neighbour's stress enters the pair term scaled by the
