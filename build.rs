@@ -29,7 +29,13 @@ fn main() {
         let s = p.to_string_lossy().replace('\\', "/");
         s.starts_with("src/report/")
             || s.starts_with("src/sweep/")
-            || ["src/bench.rs", "src/compare.rs", "src/main.rs", "src/cli.rs"].contains(&s.as_str())
+            || [
+                "src/bench.rs",
+                "src/compare.rs",
+                "src/main.rs",
+                "src/cli.rs",
+            ]
+            .contains(&s.as_str())
     };
     all.retain(|p| !excluded(p));
     all.sort();

@@ -88,6 +88,10 @@ pub enum Command {
         /// Run nothing: render from the runs already saved (missing ones are left out).
         #[arg(long, conflicts_with = "rerun")]
         render_only: bool,
+        /// Add the impact study: both impacts over the soil's friction angle (20-40 deg) and
+        /// Young's modulus (1-50 MPa), 18 runs of a few minutes each.
+        #[arg(long)]
+        studies: bool,
         /// Also write the report as DIR/validation.md with its figures as PNG in DIR/figures/
         /// (for the repository's docs: `--publish docs`); the same runs give the same bytes.
         #[arg(long, value_name = "DIR")]
@@ -178,6 +182,9 @@ pub enum PlanWhat {
         /// The paper resolutions too.
         #[arg(long)]
         paper: bool,
+        /// The impact study's runs too.
+        #[arg(long)]
+        studies: bool,
         /// The cache folder the lines write into (as `report --out`).
         #[arg(long, default_value = "reports")]
         out: PathBuf,

@@ -75,8 +75,9 @@ fn main() -> ExitCode {
             check,
             render_only,
             publish,
+            studies,
         } => {
-            let specs = sphpms::report::all_specs(paper);
+            let specs = sphpms::report::all_specs(paper, studies);
             if let Err(e) = sphpms::report::check_specs(&specs) {
                 sphpms::note!("error: {e}");
                 return ExitCode::from(2);
@@ -93,6 +94,7 @@ fn main() -> ExitCode {
                 rerun,
                 render_only,
                 publish,
+                studies,
                 interrupt: Some(ctrl_c()),
             };
             match sphpms::report::report(&opts) {
@@ -345,8 +347,12 @@ fn sweep(args: &SweepArgs, out: &std::path::Path, render_only: bool) -> ExitCode
 
 fn plan(what: PlanWhat) -> ExitCode {
     let (specs, out) = match what {
-        PlanWhat::Report { paper, out } => {
-            let specs = sphpms::report::all_specs(paper);
+        PlanWhat::Report {
+            paper,
+            studies,
+            out,
+        } => {
+            let specs = sphpms::report::all_specs(paper, studies);
             if let Err(e) = sphpms::report::check_specs(&specs) {
                 sphpms::note!("error: {e}");
                 return ExitCode::from(2);

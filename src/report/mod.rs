@@ -27,12 +27,15 @@ pub struct ReportOptions {
     pub render_only: bool,
     /// Also write `<publish>/validation.md` and its PNG figures (`page::publish`).
     pub publish: Option<PathBuf>,
+    /// Add the impact study (both impacts over the soil's friction angle and stiffness).
+    pub studies: bool,
     /// Raised by Ctrl-C: the current run stops with a checkpoint (the next report resumes it).
     pub interrupt: Option<Arc<AtomicBool>>,
 }
 
-/// Every run of the report, in the order they are made (short ones first).
-pub fn all_specs(paper: bool) -> Vec<RunSpec> {
+/// Every run of the report, in the order they are made (short ones first); `studies` adds
+/// the impact study's.
+pub fn all_specs(paper: bool, studies: bool) -> Vec<RunSpec> {
     let mut v: Vec<RunSpec> = plan::stability().into_iter().map(|c| c.spec).collect();
     for st in plan::studies(paper) {
         for (_, runs) in st.methods {
@@ -41,6 +44,9 @@ pub fn all_specs(paper: bool) -> Vec<RunSpec> {
     }
     v.extend(plan::variants(paper));
     v.extend(plan::impacts(paper));
+    if studies {
+        v.extend(plan::impact_study(paper).into_iter().map(|c| c.spec));
+    }
     v
 }
 
@@ -99,7 +105,7 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     crate::io::ensure_writable(&figures, 0)?;
     let cases = plan::stability();
     let studies = plan::studies(opts.paper);
-    let specs = all_specs(opts.paper);
+    let specs = all_specs(opts.paper, opts.studies);
     let runs = ensure_all(
         &root,
         &specs,
@@ -138,6 +144,12 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
         "Stability".to_string(),
         render::stability(&figures, &cases, &runs)?,
     ));
+    if opts.studies {
+        sections.push((
+            "Impact study".to_string(),
+            render::impact_study(&figures, &plan::impact_study(opts.paper), &runs)?,
+        ));
+    }
     sections.push((
         "Performance".to_string(),
         render::performance(&figures, &studies, &runs)?,
@@ -154,8 +166,9 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     );
     if let Some(dir) = &opts.publish {
         let command = format!(
-            "cargo run --release -- report{} --publish {}",
+            "cargo run --release -- report{}{} --publish {}",
             if opts.paper { " --paper" } else { "" },
+            if opts.studies { " --studies" } else { "" },
             dir.display()
         );
         let intro = format!(

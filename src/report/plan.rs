@@ -335,3 +335,44 @@ pub fn stability() -> Vec<Case> {
     }
     v
 }
+
+/// One run of the impact study: the impact case, the soil's friction angle (deg) and Young's
+/// modulus (Pa).
+pub struct ImpactCase {
+    pub scenario: &'static str,
+    pub phi: f64,
+    pub young: f64,
+    pub spec: RunSpec,
+}
+
+/// The impact study (`report --studies`): both impacts over the soil's friction angle and
+/// Young's modulus, `recommended` variant, at Δd 0.15 m (`--paper`: 0.1 m).
+pub fn impact_study(paper: bool) -> Vec<ImpactCase> {
+    let dx = if paper { 0.1 } else { 0.15 };
+    let mut v = Vec::new();
+    for scenario in ["impact-x0", "impact-x1.2"] {
+        for phi in [20.0, 30.0, 40.0] {
+            for young in [1e6, 1e7, 5e7] {
+                v.push(ImpactCase {
+                    scenario,
+                    phi,
+                    young,
+                    spec: RunSpec::new(
+                        scenario,
+                        &format!("study-phi{phi}-E{young:.0e}-dd{dx}"),
+                        &[
+                            s("numerics.spacing", dx),
+                            // Room for three wall layers of 0.15 m beside the tray.
+                            "domain.min=[-0.5,-0.5,-4.0]".into(),
+                            "domain.max=[8.9,4.0,6.4]".into(),
+                            s("materials.0.friction_angle", phi),
+                            s("materials.0.young_modulus", young),
+                            "variant=recommended".into(),
+                        ],
+                    ),
+                });
+            }
+        }
+    }
+    v
+}

@@ -73,6 +73,25 @@ fn every_report_figure_renders_from_a_tiny_run() {
         spec: spec.clone(),
     };
     let all = vec![run.clone(), impact.clone()];
+    // The impact study from the same run, relabelled as one of its cases.
+    let mut study_run = run.clone();
+    study_run.spec.scenario = "impact-x0".into();
+    let study_case = sphpms::report::plan::ImpactCase {
+        scenario: "impact-x0",
+        phi: 30.0,
+        young: 1e7,
+        spec: study_run.spec.clone(),
+    };
+    let study_items =
+        render::impact_study(&figures, &[study_case], std::slice::from_ref(&study_run)).unwrap();
+    assert_eq!(study_items.len(), 5);
+    for stem in [
+        "study_impact-x0_contact",
+        "study_impact-x0_tilt",
+        "study_impact-x0_burial",
+    ] {
+        assert!(figures.join(format!("{stem}.png")).is_file(), "{stem}");
+    }
     let items = [
         render::fig2(&figures, &[impact.clone()]).unwrap(),
         render::fig3(&figures, &[impact]).unwrap(),
