@@ -49,17 +49,30 @@ pub fn estimate(points: &[(f64, f64)]) -> Result<Gci, String> {
         ));
     }
     let (r21, r32) = (h2 / h1, h3 / h2);
-    let mut p = ratio.ln().abs() / r21.ln();
-    for _ in 0..100 {
+    // The order solves g(p) = 0: the first sign change of g on a grid of step 0.01 from 0.01
+    // to 20, refined by bisection (the fixed-point iteration of the procedure does not
+    // converge for every pair of ratios, and g may have a second root at high orders).
+    let g = |p: f64| {
         let q = ((r21.powf(p) - 1.0) / (r32.powf(p) - 1.0)).ln();
-        let next = (ratio.ln() + q).abs() / r21.ln();
-        if (next - p).abs() < 1e-12 {
-            p = next;
-            break;
+        (ratio.ln() + q).abs() / r21.ln() - p
+    };
+    let mut p = f64::NAN;
+    if let Some(k) = (1..2000).find(|&k| g(k as f64 * 0.01) * g((k + 1) as f64 * 0.01) <= 0.0) {
+        let (mut lo, mut hi) = (k as f64 * 0.01, (k + 1) as f64 * 0.01);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if g(lo) * g(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
         }
-        p = next;
+        p = 0.5 * (lo + hi);
     }
-    if !p.is_finite() || p < ORDER_RANGE.0 || p > ORDER_RANGE.1 {
+    if p.is_nan() {
+        return Err("not in the asymptotic range: no observed order between 0.01 and 20".into());
+    }
+    if p < ORDER_RANGE.0 || p > ORDER_RANGE.1 {
         return Err(format!(
             "not in the asymptotic range: observed order {p:.2} (outside {}-{})",
             ORDER_RANGE.0, ORDER_RANGE.1
@@ -88,6 +101,15 @@ mod tests {
         let r: f64 = 2.5;
         let expect = 1.25 * ((f(0.1) - f(0.25)) / f(0.1)).abs() / (r.powi(2) - 1.0);
         assert!((g.gci_fine - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_low_order_on_uneven_ratios_is_found() {
+        // h = 4, 5, 10 (ratios 1.25 and 2), where the fixed-point iteration fails.
+        let f = |h: f64| 1.0 + 0.1 * h.powf(0.8);
+        let g = estimate(&[(4.0, f(4.0)), (5.0, f(5.0)), (10.0, f(10.0))]).unwrap();
+        assert!((g.order - 0.8).abs() < 1e-6, "{g:?}");
+        assert!((g.extrapolated - 1.0).abs() < 1e-9);
     }
 
     #[test]
