@@ -581,7 +581,9 @@ pub fn impact_study(
         let mut tilt = contact.clone();
         let mut used = Vec::new();
         let mut burial: Vec<Series> = Vec::new();
-        for c in &mine {
+        // The deposit drawn under the footprints: the middle case of the grid.
+        let middle = mine.len() / 2;
+        for (k, c) in mine.iter().enumerate() {
             let Some(r) = get(&c.spec) else { continue };
             used.push(r);
             let last = |col: &str| {
@@ -619,11 +621,12 @@ pub fn impact_study(
                 last("dz_m"),
                 r.summary.status
             );
-            // The final snapshot: the deposit (of the first case) and the body's footprint.
+            // The final snapshot: the deposit (of the middle case) and the body's footprint.
             if let Some((_, file)) = snapshots::index(&r.dir).last() {
                 let (pos, kind) = snapshots::read(&r.dir.join(file))?;
-                if burial.is_empty() {
-                    burial.push(
+                if k == middle {
+                    burial.insert(
+                        0,
                         Series::dots(
                             &format!("deposit (φ = {}°, E = {} MPa)", c.phi, c.young / 1e6),
                             pos.iter()
@@ -706,7 +709,7 @@ pub fn impact_study(
         items.push(Item::figure(
             &format!("{scenario}: burial map"),
             &stem,
-            &caption(&used, "Plan view at the end of each run: the deposit of the first case (dots) and the footprint of the body's particles for every case (the box around them)."),
+            &caption(&used, "Plan view at the end of each run: the deposit of the grid's middle case (dots) and the footprint of the body's particles for every case (the box around them)."),
         ));
     }
     items.push(Item::table("Impact study", &table));
