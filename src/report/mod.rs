@@ -2,6 +2,7 @@
 //! from saved runs (`runs`), into `reports/index.md` and `reports/index.html`.
 pub mod claim;
 pub mod gci;
+pub mod impact;
 pub mod page;
 pub mod plan;
 pub mod plot;
@@ -147,7 +148,7 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     if opts.studies {
         sections.push((
             "Impact study".to_string(),
-            render::impact_study(&figures, &plan::impact_study(opts.paper), &runs)?,
+            impact::render(&figures, &plan::impact_study(opts.paper), &runs)?,
         ));
     }
     sections.push((

@@ -184,11 +184,7 @@ pub fn write_grid(stem: &Path, panels: &[(Panel, Axes)], columns: usize) -> Resu
         columns,
     )
     .map_err(|e| format!("{}: {e}", png.display()))?;
-    let mut encoded = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut encoded)
-        .write_image(&rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| format!("{}: {e}", png.display()))?;
-    crate::io::atomic_write(&png, &encoded).map_err(|e| format!("{}: {e}", png.display()))?;
+    save_png(&png, &rgb, (w, h))?;
     let mut text = String::new();
     draw(
         SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
@@ -197,6 +193,15 @@ pub fn write_grid(stem: &Path, panels: &[(Panel, Axes)], columns: usize) -> Resu
     )
     .map_err(|e| format!("{}: {e}", svg.display()))?;
     crate::io::atomic_write(&svg, text.as_bytes()).map_err(|e| format!("{}: {e}", svg.display()))
+}
+
+/// Encodes an RGB buffer of `w x h` pixels as PNG and writes it atomically.
+fn save_png(png: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(), String> {
+    let mut encoded = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut encoded)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+    crate::io::atomic_write(png, &encoded).map_err(|e| format!("{}: {e}", png.display()))
 }
 
 /// Whether a point can be drawn on the panel's axes.
@@ -619,11 +624,7 @@ pub fn write_heat_map(stem: &Path, map: &HeatMap) -> Result<(), String> {
         map,
     )
     .map_err(|e| format!("{}: {e}", png.display()))?;
-    let mut encoded = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut encoded)
-        .write_image(&rgb, w, h, image::ColorType::Rgb8)
-        .map_err(|e| format!("{}: {e}", png.display()))?;
-    crate::io::atomic_write(&png, &encoded).map_err(|e| format!("{}: {e}", png.display()))?;
+    save_png(&png, &rgb, (w, h))?;
     let svg = stem.with_extension("svg");
     let mut text = String::new();
     draw_heat_map(

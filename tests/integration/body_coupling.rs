@@ -272,22 +272,13 @@ fn a_time_step_below_the_floor_stops_the_run_naming_the_particle() {
 /// (0.08 - 0.005 + 0.0025) / 0.4 = 0.19375 m and the draft 25 mm.
 #[test]
 fn the_floating_observer_predicts_archimedes_level_and_draft() {
-    use sphpms::runner::{run, RunOptions};
     let sets = vec![
         "numerics.end_time=0.02".to_string(),
         "numerics.snapshot_interval=0".to_string(),
     ];
     let loaded = scenario::load(&crate::common::scenario_path("floating-box-slab"), &sets).unwrap();
     let out = crate::common::temp_dir("floating-observer");
-    run(
-        &loaded,
-        &RunOptions {
-            out: Some(out.clone()),
-            progress: false,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    crate::common::run_on_threads(&loaded, &out, 2);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let metric = |k: &str| summary["metrics"][k]["value"].as_f64().unwrap();

@@ -34,3 +34,26 @@ pub fn periodic_column(dx: f64) -> Vec<String> {
         r#"walls.0.open=["+y","-x","+x"]"#.into(),
     ]
 }
+
+/// Runs `loaded` into `out` (no progress bar) on a pool of `threads` threads.
+pub fn run_on_threads(
+    loaded: &sphpms::scenario::Loaded,
+    out: &std::path::Path,
+    threads: usize,
+) -> sphpms::runner::RunResult {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        sphpms::runner::run(
+            loaded,
+            &sphpms::runner::RunOptions {
+                out: Some(out.to_path_buf()),
+                progress: false,
+                ..Default::default()
+            },
+        )
+    })
+    .unwrap()
+}

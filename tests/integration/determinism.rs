@@ -1,7 +1,6 @@
 //! The same scenario gives the same bytes on 1 and on 2 threads (gather-only passes, fixed
 //! neighbour order, exact max-reductions, body sums in particle-id order).
-use crate::common::{scenario_path, temp_dir};
-use sphpms::runner::{run, RunOptions};
+use crate::common::{run_on_threads, scenario_path, temp_dir};
 use sphpms::scenario;
 
 fn run_on(name: &str, end: &str, extra: &[&str], threads: usize) -> std::path::PathBuf {
@@ -17,21 +16,7 @@ fn run_on(name: &str, end: &str, extra: &[&str], threads: usize) -> std::path::P
         .filter(char::is_ascii_alphanumeric)
         .collect();
     let out = temp_dir(&format!("det-{name}-{tag}-{threads}"));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    pool.install(|| {
-        run(
-            &loaded,
-            &RunOptions {
-                out: Some(out.clone()),
-                progress: false,
-                ..Default::default()
-            },
-        )
-    })
-    .unwrap();
+    run_on_threads(&loaded, &out, threads);
     out
 }
 

@@ -1,14 +1,13 @@
 //! Plane (2D) scenes: the kernels' plane normalisation and lattice sums, the neighbour search
 //! in a plane, the `[x, y]` input and its errors, plane strain in the soil model, a body
 //! rotating about z, a column at rest, the dam break held by its tank, and determinism.
-use crate::common::{binary, scenario_path, temp_dir};
+use crate::common::{binary, run_on_threads, scenario_path, temp_dir};
 use approx::assert_relative_eq;
 use sphpms::kernels::{Kernel, KernelKind};
 use sphpms::math::{Mat3, Vec3};
 use sphpms::neighbors::{brute_force, CellList, Domain};
 use sphpms::particles::Kind;
 use sphpms::physics::soil::drucker_prager_bui2008::{DpFit, DruckerPrager};
-use sphpms::runner::{run, RunOptions};
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
@@ -285,21 +284,7 @@ fn a_plane_body_rotates_about_z_and_keeps_its_angular_momentum() {
 fn plane_run(name: &str, sets: &[String], threads: usize) -> std::path::PathBuf {
     let loaded = scenario::load(&scenario_path(name), sets).unwrap();
     let out = temp_dir(&format!("plane-{name}-{threads}"));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    pool.install(|| {
-        run(
-            &loaded,
-            &RunOptions {
-                out: Some(out.clone()),
-                progress: false,
-                ..Default::default()
-            },
-        )
-    })
-    .unwrap();
+    run_on_threads(&loaded, &out, threads);
     out
 }
 

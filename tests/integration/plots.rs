@@ -83,7 +83,8 @@ fn every_report_figure_renders_from_a_tiny_run() {
         spec: study_run.spec.clone(),
     };
     let study_items =
-        render::impact_study(&figures, &[study_case], std::slice::from_ref(&study_run)).unwrap();
+        sphpms::report::impact::render(&figures, &[study_case], std::slice::from_ref(&study_run))
+            .unwrap();
     assert_eq!(study_items.len(), 5);
     for stem in [
         "study_impact-x0_contact",
