@@ -18,7 +18,7 @@
 use super::viscosity::monaghan_pi;
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::{Located, Neighbors, VerletLists};
+use crate::neighbors::{Located, Neighbors};
 use crate::scenario::build::WaterModel;
 use crate::scenario::schema::Diffusion;
 
@@ -190,71 +190,4 @@ pub fn water_continuity(
         }
     });
     drho + w.delta * v.kernel.h * w.eos.c0 * diff
-}
-
-/// Which implementation the water passes run: the scalar functions above, or their AVX2 forms
-/// (`fluid_rates_avx2`), which only [`WaterPasses::detect`] turns on, on a CPU that has AVX2 —
-/// so that the `unsafe` calls rest on one check, made here.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct WaterPasses {
-    avx2: bool,
-}
-
-impl WaterPasses {
-    /// AVX2 where the CPU has it and the kernel is the cubic spline (the AVX2 passes' kernel).
-    pub fn detect(kernel: &Kernel) -> Self {
-        #[cfg(target_arch = "x86_64")]
-        let avx2 = std::arch::is_x86_feature_detected!("avx2") && kernel.cubic().is_some();
-        #[cfg(not(target_arch = "x86_64"))]
-        let avx2 = {
-            let _ = kernel;
-            false
-        };
-        Self { avx2 }
-    }
-
-    /// Which form the continuity and force passes run (`"avx2"` or `"scalar"`), for the run's
-    /// summary; `corrected`: the force pass applies the gradient correction (scalar only).
-    pub fn name(&self, corrected: bool) -> &'static str {
-        match (self.avx2, corrected) {
-            (false, _) => "scalar",
-            (true, false) => "avx2",
-            (true, true) => "avx2 continuity, scalar force",
-        }
-    }
-
-    /// [`water_continuity`] of particle `i`.
-    #[inline]
-    pub fn continuity(
-        &self,
-        v: &WaterPass,
-        rec: &[ContinuityIn],
-        lists: &VerletLists,
-        i: usize,
-    ) -> Real {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is set only on a CPU with AVX2 (`detect`); the lists index
-            // particles of `rec`.
-            return unsafe { super::fluid_rates_avx2::water_continuity(v, rec, lists, i) };
-        }
-        water_continuity(v, rec, lists, i)
-    }
-
-    /// [`water_acceleration`] of particle `i` (the scalar form with the gradient correction).
-    #[inline]
-    pub fn acceleration(
-        &self,
-        v: &WaterPass,
-        rec: &[MomentumIn],
-        lists: &VerletLists,
-        i: usize,
-    ) -> (Vec3, u32) {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 && v.correction.is_empty() {
-            // SAFETY: as in `continuity`.
-            return unsafe { super::fluid_rates_avx2::water_acceleration(v, rec, lists, i) };
-        }
-        water_acceleration(v, rec, lists, i)
-    }
 }

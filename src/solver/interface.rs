@@ -67,10 +67,7 @@ impl Solver {
             return;
         }
         let mut state = std::mem::take(&mut self.iface_state);
-        match &self.lists {
-            Some(lists) => self.interface_states(lists, &mut state),
-            None => self.interface_states(&self.cells, &mut state),
-        }
+        self.interface_states(&self.lists, &mut state);
         self.iface_state = state;
     }
 

@@ -34,7 +34,8 @@ pub mod timestep;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{CellList, Neighbors, VerletLists};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPasses};
+use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
+use crate::physics::pair_passes::PairPasses;
 use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::Scene;
 use parallel::{par_for, par_max};
@@ -111,9 +112,8 @@ pub struct Solver {
     pub scene: Scene,
     pub medium: Medium,
     cells: CellList,
-    /// Verlet lists of water scenes (soil scenes scan the cells each pass: their memory budget,
-    /// 400 B per particle with a body, has no room for lists).
-    lists: Option<VerletLists>,
+    /// Verlet lists, rebuilt (with a sort) only when they stop holding.
+    lists: VerletLists,
     /// Builds of the neighbour lists (sorts) so far.
     pub rebuilds: u64,
     /// Simulated time (s).
@@ -143,9 +143,15 @@ pub struct Solver {
     /// (`physics::fluid_rates`; empty for soil).
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
-    /// The water passes' implementation: scalar, or four neighbours at a time with AVX2
-    /// (`physics::fluid_rates_avx2`) on a CPU that has it, with the cubic spline.
-    passes: WaterPasses,
+    /// The pair passes' implementation: scalar, or four neighbours at a time with AVX2
+    /// (`physics::pair_passes`) on a CPU that has it, with the cubic spline.
+    passes: PairPasses,
+    /// What the soil passes read of each particle in their fast form
+    /// (`physics::soil::rates_packed`; empty for water).
+    soil_momentum_in: Vec<crate::physics::soil::rates_packed::SoilMomentumIn>,
+    soil_continuity_in: Vec<crate::physics::soil::rates_packed::SoilContinuityIn>,
+    /// Run the soil passes in their reference form (`physics::soil::rates`), for the tests.
+    pub soil_reference: bool,
     art: Vec<Mat3>,
     /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
     correction: Vec<Mat3>,
@@ -183,22 +189,16 @@ impl Solver {
             _ => return Err("the scene needs exactly one medium material (water or soil)".into()),
         };
         let support = scene.kernel.support();
-        let (cells, lists) = match medium {
-            Medium::Water(_) => {
-                if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
-                    return Err(format!(
-                        "key `numerics.spacing`: {} particles, more than the {} a water scene can hold",
-                        scene.particles.len(),
-                        crate::neighbors::verlet_list::MAX_PARTICLES
-                    ));
-                }
-                let skin = list_skin(&scene.domain, support);
-                let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
-                let lists = VerletLists::new(&cells);
-                (cells, Some(lists))
-            }
-            Medium::Soil(_) => (CellList::new(scene.domain.clone(), support)?, None),
-        };
+        if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
+            return Err(format!(
+                "key `numerics.spacing`: {} particles, more than the {} a scene can hold",
+                scene.particles.len(),
+                crate::neighbors::verlet_list::MAX_PARTICLES
+            ));
+        }
+        let skin = list_skin(&scene.domain, support);
+        let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
+        let lists = VerletLists::new(&cells);
         let n = scene.particles.len();
         let has_walls = scene.particles.kind.contains(&Kind::Wall);
         if let Some(k) = (0..n).find(|&k| !scene.domain.contains(&scene.particles.pos[k])) {
@@ -230,7 +230,10 @@ impl Solver {
             visc_vel: vec![Vec3::zeros(); n],
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
-            passes: WaterPasses::default(),
+            passes: PairPasses::default(),
+            soil_momentum_in: Vec::new(),
+            soil_continuity_in: Vec::new(),
+            soil_reference: false,
             art: Vec::new(),
             correction: Vec::new(),
             drho: vec![0.0; n],
@@ -254,8 +257,8 @@ impl Solver {
             first_dt: 0.0,
             scene,
         };
+        s.passes = PairPasses::detect(&s.scene.kernel);
         if let Medium::Water(w) = medium {
-            s.passes = WaterPasses::detect(&s.scene.kernel);
             s.body_eos = s
                 .scene
                 .bodies
@@ -284,10 +287,7 @@ impl Solver {
             last_dt: self.last_dt,
             amax: self.amax,
             rebuilds: self.rebuilds,
-            list_origin: self
-                .lists
-                .as_ref()
-                .map_or_else(Vec::new, |l| l.origin().to_vec()),
+            list_origin: self.lists.origin().to_vec(),
             first_dt: self.first_dt,
         }
     }
@@ -327,51 +327,47 @@ impl Solver {
         self.amax = state.amax;
         self.rebuilds = state.rebuilds;
         self.first_dt = state.first_dt;
-        if let Some(mut lists) = self.lists.take() {
-            // The particles were saved in the order of the sort that built the lists, by the
-            // cells of `list_origin`: sorting by those cells again moves none of them, and the
-            // lists built from them are the ones the interrupted run was using.
-            let origin = &state.list_origin;
-            if origin.len() != self.scene.particles.len() {
-                return Err(format!(
-                    "the checkpoint holds {} neighbour-list positions for {} particles",
-                    origin.len(),
-                    self.scene.particles.len()
-                ));
-            }
-            let order = self.cells.sort(origin);
-            if order.iter().enumerate().any(|(k, &o)| o as usize != k) {
-                return Err(
-                    "the checkpoint's particles are not in the order of its neighbour lists".into(),
-                );
-            }
-            self.index_sorted();
-            lists.build(
-                &self.cells,
-                origin,
-                &self.scene.particles.kind,
-                &self.medium_before,
-            );
-            self.lists = Some(lists);
-        } else if !self.scene.bodies.is_empty() {
-            self.slot = self.scene.particles.slots_by_id();
-            self.index_interface();
+        // The particles were saved in the order of the sort that built the lists, by the cells
+        // of `list_origin`: sorting by those cells again moves none of them, and the lists
+        // built from them are the ones the interrupted run was using.
+        let origin = &state.list_origin;
+        if origin.len() != self.scene.particles.len() {
+            return Err(format!(
+                "the checkpoint holds {} neighbour-list positions for {} particles",
+                origin.len(),
+                self.scene.particles.len()
+            ));
         }
+        let order = self.cells.sort(origin);
+        if order.iter().enumerate().any(|(k, &o)| o as usize != k) {
+            return Err(
+                "the checkpoint's particles are not in the order of its neighbour lists".into(),
+            );
+        }
+        self.index_sorted();
+        self.lists.build(
+            &self.cells,
+            origin,
+            &self.scene.particles.kind,
+            &self.medium_before,
+        );
         Ok(())
     }
 
-    /// The form the pair passes run in, for the run's summary: the water passes' (`"avx2"`
-    /// or `"scalar"`, chosen by the CPU); soil passes are scalar.
+    /// The form the pair passes run in, for the run's summary: `"avx2"` or `"scalar"`, chosen
+    /// by the CPU and the kernel; water's force pass with the gradient correction and soil's
+    /// passes with artificial stress or Coulomb walls are scalar.
     pub fn pair_passes(&self) -> &'static str {
         match self.medium {
             Medium::Water(w) => self.passes.name(w.gradient_correction),
+            Medium::Soil(s) if self.soil_fast(s) => self.passes.name(false),
             Medium::Soil(_) => "scalar",
         }
     }
 
-    /// The Verlet lists of a water scene (`None` for soil).
-    pub fn lists(&self) -> Option<&VerletLists> {
-        self.lists.as_ref()
+    /// The Verlet lists the passes scan.
+    pub fn lists(&self) -> &VerletLists {
+        &self.lists
     }
 
     /// The cell list of the last sort. Its scans are exact for the positions of that sort;
@@ -385,10 +381,7 @@ impl Solver {
     /// `i` (a slot) at the current positions, as the passes see them.
     pub fn for_each_neighbor(&self, i: usize, f: impl FnMut(usize, Vec3, Real)) {
         let pos = &self.scene.particles.pos;
-        match &self.lists {
-            Some(lists) => lists.for_each_neighbor(i, pos, f),
-            None => self.cells.for_each_neighbor(i, pos, f),
-        }
+        self.lists.for_each_neighbor(i, pos, f)
     }
 
     /// Wraps the particles into the domain along its periodic axes, sorts them by cell and
@@ -413,19 +406,17 @@ impl Solver {
             std::mem::swap(&mut self.acc, &mut self.acc_sorted);
         }
         self.index_sorted();
-        if let Some(lists) = &mut self.lists {
-            let p = &self.scene.particles;
-            lists.build(&self.cells, &p.pos, &p.kind, &self.medium_before);
-        }
+        let p = &self.scene.particles;
+        self.lists
+            .build(&self.cells, &p.pos, &p.kind, &self.medium_before);
         self.rebuilds += 1;
     }
 
     /// Stage 2 (and, for Verlet lists, before the continuity pass): sorts unless the lists
     /// still hold.
     fn sort_if_stale(&mut self, carry_acc: bool) {
-        match &self.lists {
-            Some(lists) if !lists.stale(&self.scene.particles.pos) => {}
-            _ => self.resort(carry_acc),
+        if self.lists.stale(&self.scene.particles.pos) {
+            self.resort(carry_acc);
         }
     }
 
@@ -492,7 +483,7 @@ impl Solver {
         let dt = dt.min(dt_max);
         // Stages 2 and 3. Without bodies nothing has moved since the lists were last checked,
         // before the last continuity pass (or built: new, sorted, restored).
-        if self.lists.is_none() || !self.scene.bodies.is_empty() {
+        if !self.scene.bodies.is_empty() {
             self.sort_if_stale(false);
         }
         self.walls();
@@ -502,10 +493,8 @@ impl Solver {
         self.kick_drift(dt);
         // Stages 5 to 7.
         self.correct_bodies(dt, true);
-        if self.lists.is_some() {
-            // The continuity pass reads the moved positions: the lists must hold for them.
-            self.sort_if_stale(true);
-        }
+        // The continuity pass reads the moved positions: the lists must hold for them.
+        self.sort_if_stale(true);
         self.continuity(dt);
         self.density_update(dt);
         self.correct_bodies(dt, false);

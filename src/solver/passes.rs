@@ -5,7 +5,7 @@
 use super::parallel::{par_map, par_max, par_zip2, par_zip3};
 use super::{Medium, Solver};
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::{Neighbors, VerletLists};
+use crate::neighbors::Neighbors;
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{water_acceleration_over, ContinuityIn, MomentumIn, WaterPass};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
@@ -13,6 +13,7 @@ use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{
     soil_acceleration, soil_acceleration_over, soil_continuity, SoilView,
 };
+use crate::physics::soil::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::physics::walls_adami2012::WallSums;
 use crate::physics::Fields;
 use crate::scenario::build::{SoilModel, WaterModel};
@@ -48,13 +49,6 @@ impl Solver {
         }
     }
 
-    /// The Verlet lists, which every water scene keeps (`Solver::new`).
-    fn water_lists(&self) -> &VerletLists {
-        self.lists
-            .as_ref()
-            .expect("a water scene keeps Verlet lists")
-    }
-
     fn water_pass(&self, w: WaterModel) -> WaterPass<'_> {
         WaterPass {
             kernel: self.scene.kernel,
@@ -79,6 +73,20 @@ impl Solver {
         }
     }
 
+    fn soil_pass(&self, s: SoilModel) -> SoilPass {
+        SoilPass {
+            kernel: self.scene.kernel,
+            gravity: self.scene.gravity,
+            soil: s,
+        }
+    }
+
+    /// Whether the soil passes run in their fast form (`rates_packed`): not with artificial
+    /// stress or Coulomb walls, which only `rates` has, nor when a test asks for `rates`.
+    pub(super) fn soil_fast(&self, s: SoilModel) -> bool {
+        s.art_epsilon == 0.0 && self.scene.wall_friction.is_none() && !self.soil_reference
+    }
+
     /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
     pub(super) fn walls(&mut self) {
         let vel = &self.scene.particles.vel;
@@ -87,10 +95,7 @@ impl Solver {
             return;
         }
         let mut state = std::mem::take(&mut self.wall_state);
-        match &self.lists {
-            Some(lists) => self.wall_states(lists, &mut state),
-            None => self.wall_states(&self.cells, &mut state),
-        }
+        self.wall_states(&self.lists, &mut state);
         self.wall_state = state;
         let p = &mut self.scene.particles;
         for (&i, w) in self.wall_slots.iter().zip(&self.wall_state) {
@@ -179,8 +184,7 @@ impl Solver {
                     volume: mass[i] / rho[i],
                     medium: (kind[i] == Kind::Medium) as u8 as Real,
                 });
-                let (pass, cells, records) =
-                    (self.water_pass(w), self.water_lists(), &self.continuity_in);
+                let (pass, cells, records) = (self.water_pass(w), &self.lists, &self.continuity_in);
                 let passes = self.passes;
                 par_map(&mut drho, |i| {
                     if kind[i] == Kind::Wall {
@@ -191,14 +195,39 @@ impl Solver {
                 });
             }
             Medium::Soil(s) => {
+                let fast = self.soil_fast(s);
+                if fast {
+                    let p = &self.scene.particles;
+                    let (kind, pos, vel, visc_vel, mass, rho) =
+                        (&p.kind, &p.pos, &p.vel, &self.visc_vel, &p.mass, &p.rho);
+                    self.soil_continuity_in
+                        .resize(p.len(), SoilContinuityIn::default());
+                    par_map(&mut self.soil_continuity_in, |i| SoilContinuityIn {
+                        pos: pos[i],
+                        vel: vel[i],
+                        l_vel: if kind[i] == Kind::Wall {
+                            visc_vel[i]
+                        } else {
+                            vel[i]
+                        },
+                        mass: mass[i],
+                        volume: mass[i] / rho[i],
+                    });
+                }
                 // The stress and pressure are written here and read by no neighbour: take them
                 // out so that the shared read-only view of the other fields can be borrowed.
                 let mut stress = std::mem::take(&mut self.scene.particles.stress);
                 let mut pressure = std::mem::take(&mut self.scene.particles.pressure);
-                let (fields, cells) = (self.fields(), &self.cells);
+                let (fields, cells) = (self.fields(), &self.lists);
+                let (pass, records) = (self.soil_pass(s), &self.soil_continuity_in);
+                let passes = self.passes;
                 par_zip3(&mut drho, &mut stress, &mut pressure, |i, d, sigma, pr| {
                     if fields.kind[i] != Kind::Wall {
-                        let (rate, l) = soil_continuity(&fields, cells, i);
+                        let (rate, l) = if fast {
+                            passes.soil_continuity(&pass, records, cells, i)
+                        } else {
+                            soil_continuity(&fields, cells, i)
+                        };
                         *d = rate;
                         *sigma =
                             s.dp.return_map(&(*sigma + s.dp.stress_rate(sigma, &l) * dt));
@@ -295,7 +324,7 @@ impl Solver {
                     let mut corr = std::mem::take(&mut self.correction);
                     corr.resize(acc.len(), Mat3::identity());
                     let (kernel, cells, records) =
-                        (&self.scene.kernel, self.water_lists(), &self.momentum_in);
+                        (&self.scene.kernel, &self.lists, &self.momentum_in);
                     par_map(&mut corr, |i| {
                         if records[i].wall == 0.0 {
                             correction_matrix(kernel, records, cells, i)
@@ -311,7 +340,7 @@ impl Solver {
                     let mut own = std::mem::take(&mut self.iface_own);
                     own.resize(self.iface_slots.len(), (Vec3::zeros(), 0));
                     let (pass, cells, records) =
-                        (self.water_pass(w), self.water_lists(), &self.momentum_in);
+                        (self.water_pass(w), &self.lists, &self.momentum_in);
                     let slots = &self.iface_slots;
                     par_map(&mut own, |k| {
                         let i = slots[k] as usize;
@@ -332,8 +361,7 @@ impl Solver {
                         r.sound = w.eos.sound_speed(st.rho);
                     }
                 }
-                let (pass, cells, records) =
-                    (self.water_pass(w), self.water_lists(), &self.momentum_in);
+                let (pass, cells, records) = (self.water_pass(w), &self.lists, &self.momentum_in);
                 let passes = self.passes;
                 let iface = &self.iface_body;
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
@@ -368,7 +396,7 @@ impl Solver {
                     let mut own = std::mem::take(&mut self.iface_own);
                     own.resize(self.iface_slots.len(), (Vec3::zeros(), 0));
                     let (view, cells, slots) =
-                        (self.soil_view(s, dt), &self.cells, &self.iface_slots);
+                        (self.soil_view(s, dt), &self.lists, &self.iface_slots);
                     let (kind, body) = (view.f.kind, &self.scene.particles.body);
                     par_map(&mut own, |k| {
                         let i = slots[k] as usize;
@@ -387,7 +415,20 @@ impl Solver {
                         }
                     }
                 }
-                let (view, cells) = (self.soil_view(s, dt), &self.cells);
+                let fast = self.soil_fast(s);
+                if fast {
+                    let p = &self.scene.particles;
+                    let (pos, visc_vel, rho, mass, stress) =
+                        (&p.pos, &self.visc_vel, &p.rho, &p.mass, &p.stress);
+                    self.soil_momentum_in
+                        .resize(p.len(), SoilMomentumIn::default());
+                    par_map(&mut self.soil_momentum_in, |i| {
+                        SoilMomentumIn::new(pos[i], visc_vel[i], rho[i], mass[i], &stress[i])
+                    });
+                }
+                let (view, cells) = (self.soil_view(s, dt), &self.lists);
+                let (pass, records) = (self.soil_pass(s), &self.soil_momentum_in);
+                let passes = self.passes;
                 let (body, iface_body) = (&self.scene.particles.body, &self.iface_body);
                 par_zip2(&mut acc, &mut pairs, |i, a, n| {
                     let kind = view.f.kind;
@@ -397,6 +438,8 @@ impl Solver {
                         let (a, n) =
                             soil_acceleration_over(&view, cells, i, |j| kind[j] == Kind::Medium);
                         (a - view.f.gravity, n)
+                    } else if fast {
+                        passes.soil_acceleration(&pass, records, cells, i)
                     } else {
                         soil_acceleration(&view, cells, i)
                     };

@@ -19,6 +19,7 @@ mod robustness;
 mod scenarios;
 mod simd;
 mod soil;
+mod soil_passes;
 mod sweeps;
 mod verlet;
 mod water_rates;

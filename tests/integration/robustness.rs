@@ -52,8 +52,10 @@ fn assert_same_outputs(a: &Path, b: &Path) {
     assert!(compared >= 5, "only {compared} files compared");
 }
 
-fn resume_matches(name: &str, end: &str) {
-    let loaded = scenario::load(&scenario_path(name), &sets(end)).unwrap();
+fn resume_matches(name: &str, end: &str, extra: &[&str]) {
+    let mut all = sets(end);
+    all.extend(extra.iter().map(|s| s.to_string()));
+    let loaded = scenario::load(&scenario_path(name), &all).unwrap();
     let whole = temp_dir(&format!("resume-{name}-whole"));
     let opts = |dir: &Path| RunOptions {
         out: Some(dir.to_path_buf()),
@@ -103,12 +105,14 @@ fn resume_matches(name: &str, end: &str) {
 fn resumed_water_run_writes_the_same_bytes() {
     // 0.05 s: about 380 steps, over which the collapsing column rebuilds its Verlet lists
     // about 11 times, so the run stops and resumes between two builds.
-    resume_matches("dam-break", "0.05");
+    resume_matches("dam-break", "0.05", &[]);
 }
 
 #[test]
 fn resumed_soil_run_with_a_body_writes_the_same_bytes() {
-    resume_matches("resting-body", "0.02");
+    // The body thrown into the soil, so that it moves the lists' skin several times over:
+    // about 160 steps and 7 builds.
+    resume_matches("resting-body", "0.06", &["bodies.0.velocity=[3,-3,0]"]);
 }
 
 #[test]

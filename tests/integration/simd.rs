@@ -48,7 +48,7 @@ fn compare(s: &Solver, no_slip: bool) -> (f64, f64) {
         wall_ghosts: no_slip,
         correction: &[],
     };
-    let lists = s.lists().unwrap();
+    let lists = s.lists();
     let (mut worst, mut scale) = ([0.0f64; 2], [0.0f64; 2]);
     for i in (0..p.len()).filter(|&i| p.kind[i] != Kind::Wall) {
         let a = water_continuity(&pass, &rec, lists, i);

@@ -2,4 +2,7 @@
 pub mod artificial_stress_monaghan2000;
 pub mod drucker_prager_bui2008;
 pub mod rates;
+#[cfg(target_arch = "x86_64")]
+pub mod rates_avx2;
+pub mod rates_packed;
 pub mod wall_friction_coulomb;

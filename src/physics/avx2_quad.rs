@@ -1,0 +1,172 @@
+//! What every AVX2 pair pass (`fluid_rates_avx2`, `soil::rates_avx2`) computes of four listed
+//! neighbours at a time: their separations gathered from the packed records
+//! (`_mm256_i32gather_pd`), the support as a mask, and the cubic spline's `F = (dW/dr) / r`
+//! with both pieces selected by masks instead of branches.
+
+use crate::kernels::Kernel;
+use crate::math::{Real, Vec3};
+use crate::neighbors::verlet_list::{INDEX_MASK, SHIFT_BITS};
+use crate::neighbors::VerletLists;
+use std::arch::x86_64::*;
+
+/// What both passes compute of four listed neighbours of particle `i`.
+pub(crate) struct Quad {
+    /// Offsets (in `f64`) of their records.
+    pub(crate) off: __m128i,
+    /// `x_ij` (to the image of the lists' build).
+    pub(crate) dx: __m256d,
+    pub(crate) dy: __m256d,
+    pub(crate) dz: __m256d,
+    /// All ones in the lanes of neighbours inside the support.
+    pub(crate) inside: __m256d,
+    /// How many lanes are inside.
+    pub(crate) count: u32,
+    pub(crate) r: __m256d,
+    /// The cubic spline's `F = (dW/dr) / r`.
+    pub(crate) f: __m256d,
+}
+
+/// The constants of a pass over particle `i`'s list.
+pub(crate) struct Reach {
+    pub(crate) xi: __m256d,
+    pub(crate) yi: __m256d,
+    pub(crate) zi: __m256d,
+    pub(crate) r2max: __m256d,
+    pub(crate) inv_h: __m256d,
+    pub(crate) alpha: __m256d,
+    pub(crate) ih2: __m256d,
+    /// The periodic image shifts by code (81 `f64`), if any axis is periodic.
+    pub(crate) shifts: Option<*const f64>,
+}
+
+impl Reach {
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn new(kernel: &Kernel, lists: &VerletLists, xi: &Vec3) -> Self {
+        let (alpha, inv_h) = kernel
+            .cubic()
+            .expect("the AVX2 passes are for the cubic spline");
+        Self {
+            xi: _mm256_set1_pd(xi.x),
+            yi: _mm256_set1_pd(xi.y),
+            zi: _mm256_set1_pd(xi.z),
+            r2max: _mm256_set1_pd(lists.radius2()),
+            inv_h: _mm256_set1_pd(inv_h),
+            alpha: _mm256_set1_pd(alpha),
+            ih2: _mm256_set1_pd(inv_h * inv_h),
+            shifts: lists.shifts().map(|s| s.as_ptr() as *const f64),
+        }
+    }
+}
+
+/// The four list entries `e` (the first `n` real, the others padding), as a [`Quad`] over the
+/// records at `base` of `stride` `f64` each; `None` if none is inside the support.
+///
+/// # Safety
+/// The entries index records of `base`, at offsets that fit an `i32`.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn quad(
+    c: &Reach,
+    base: *const f64,
+    stride: i32,
+    e: &[u32; 4],
+    n: usize,
+) -> Option<Quad> {
+    let idx = _mm_set_epi32(
+        (e[3] & INDEX_MASK) as i32,
+        (e[2] & INDEX_MASK) as i32,
+        (e[1] & INDEX_MASK) as i32,
+        (e[0] & INDEX_MASK) as i32,
+    );
+    let off = _mm_mullo_epi32(idx, _mm_set1_epi32(stride));
+    let (mut dx, mut dy, mut dz) = unsafe {
+        (
+            _mm256_sub_pd(c.xi, _mm256_i32gather_pd::<8>(base, off)),
+            _mm256_sub_pd(c.yi, _mm256_i32gather_pd::<8>(base.add(1), off)),
+            _mm256_sub_pd(c.zi, _mm256_i32gather_pd::<8>(base.add(2), off)),
+        )
+    };
+    if let Some(sh) = c.shifts {
+        let code = _mm_set_epi32(
+            (e[3] >> SHIFT_BITS) as i32,
+            (e[2] >> SHIFT_BITS) as i32,
+            (e[1] >> SHIFT_BITS) as i32,
+            (e[0] >> SHIFT_BITS) as i32,
+        );
+        let so = _mm_mullo_epi32(code, _mm_set1_epi32(3));
+        unsafe {
+            dx = _mm256_add_pd(dx, _mm256_i32gather_pd::<8>(sh, so));
+            dy = _mm256_add_pd(dy, _mm256_i32gather_pd::<8>(sh.add(1), so));
+            dz = _mm256_add_pd(dz, _mm256_i32gather_pd::<8>(sh.add(2), so));
+        }
+    }
+    let r2 = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+        _mm256_mul_pd(dz, dz),
+    );
+    let valid = _mm256_castsi256_pd(_mm256_cmpgt_epi64(
+        _mm256_set1_epi64x(n as i64),
+        _mm256_set_epi64x(3, 2, 1, 0),
+    ));
+    let inside = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(r2, c.r2max), valid);
+    let bits = _mm256_movemask_pd(inside);
+    if bits == 0 {
+        return None;
+    }
+    // The cubic spline's F, as `CubicSpline::dw_dr_over_r` computes it, both pieces selected.
+    let r = _mm256_sqrt_pd(r2);
+    let s = _mm256_mul_pd(r, c.inv_h);
+    let inner = _mm256_mul_pd(
+        _mm256_mul_pd(
+            c.alpha,
+            _mm256_add_pd(_mm256_set1_pd(-3.0), _mm256_mul_pd(_mm256_set1_pd(2.25), s)),
+        ),
+        c.ih2,
+    );
+    let t = _mm256_sub_pd(_mm256_set1_pd(2.0), s);
+    let outer = _mm256_div_pd(
+        _mm256_mul_pd(
+            _mm256_mul_pd(
+                _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(-0.75), c.alpha), t),
+                t,
+            ),
+            c.ih2,
+        ),
+        s,
+    );
+    let f = _mm256_blendv_pd(
+        _mm256_and_pd(outer, _mm256_cmp_pd::<_CMP_LT_OQ>(s, _mm256_set1_pd(2.0))),
+        inner,
+        _mm256_cmp_pd::<_CMP_LT_OQ>(s, _mm256_set1_pd(1.0)),
+    );
+    Some(Quad {
+        off,
+        dx,
+        dy,
+        dz,
+        inside,
+        count: bits.count_ones(),
+        r,
+        f,
+    })
+}
+
+/// The four entries of list chunk `chunk` of particle `i`, padded with `i` itself (masked out
+/// as not valid by [`quad`]).
+#[inline]
+pub(crate) fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
+    let mut e = [i as u32; 4];
+    e[..chunk.len()].copy_from_slice(chunk);
+    e
+}
+
+/// The four lanes' sum.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn sum(v: __m256d) -> Real {
+    let mut a = [0.0; 4];
+    // SAFETY: `a` holds four f64.
+    unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
+    (a[0] + a[1]) + (a[2] + a[3])
+}

@@ -1,0 +1,163 @@
+//! The fast soil passes of `rates_packed` four neighbours at a time with AVX2, as
+//! `fluid_rates_avx2` does for water: the neighbours' records gathered, the support and
+//! Monaghan's approaching pairs as masks, each particle's sums in four lanes added at the end.
+//! The same equations summed in another order: equal to round-off (the test `simd` compares
+//! them particle by particle). `pair_passes::PairPasses` chooses them on a CPU with AVX2 and
+//! with the cubic spline, on every thread alike.
+
+use super::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
+use crate::math::{Mat3, Real, Vec3};
+use crate::neighbors::VerletLists;
+use crate::physics::avx2_quad::{entries, quad, sum, Quad, Reach};
+use std::arch::x86_64::*;
+
+#[inline]
+#[target_feature(enable = "avx2")]
+fn mul(a: __m256d, b: __m256d) -> __m256d {
+    _mm256_mul_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx2")]
+fn add(a: __m256d, b: __m256d) -> __m256d {
+    _mm256_add_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx2")]
+fn sub(a: __m256d, b: __m256d) -> __m256d {
+    _mm256_sub_pd(a, b)
+}
+
+/// [`super::rates_packed::soil_continuity_packed`] of particle `i` over Verlet lists.
+///
+/// # Safety
+/// The CPU must have AVX2, and `rec` must hold every index the lists name (the gathers read
+/// `rec` through a raw pointer: `SoilContinuityIn` is 11 `f64` in a fixed order, `repr(C)`).
+#[target_feature(enable = "avx2")]
+pub unsafe fn soil_continuity(
+    v: &SoilPass,
+    rec: &[SoilContinuityIn],
+    lists: &VerletLists,
+    i: usize,
+) -> (Real, Mat3) {
+    const STRIDE: i32 = (std::mem::size_of::<SoilContinuityIn>() / 8) as i32;
+    let ri = &rec[i];
+    let c = Reach::new(&v.kernel, lists, &ri.pos);
+    let base = rec.as_ptr() as *const f64;
+    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
+    let vi = [
+        _mm256_set1_pd(ri.vel.x),
+        _mm256_set1_pd(ri.vel.y),
+        _mm256_set1_pd(ri.vel.z),
+    ];
+    let zero = _mm256_setzero_pd();
+    let mut drho = zero;
+    let mut l = [zero; 9];
+    for chunk in lists.list(i).chunks(4) {
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
+            continue;
+        };
+        let x = [q.dx, q.dy, q.dz];
+        let dot = add(
+            add(
+                mul(sub(vi[0], g(&q, 3)), x[0]),
+                mul(sub(vi[1], g(&q, 4)), x[1]),
+            ),
+            mul(sub(vi[2], g(&q, 5)), x[2]),
+        );
+        let f = _mm256_and_pd(q.f, q.inside);
+        drho = add(drho, mul(mul(g(&q, 9), f), dot));
+        let k = mul(g(&q, 10), f);
+        for a in 0..3 {
+            let dv = mul(sub(g(&q, 6 + a), vi[a]), k);
+            for b in 0..3 {
+                l[3 * a + b] = add(l[3 * a + b], mul(dv, x[b]));
+            }
+        }
+    }
+    let mut out = [0.0; 9];
+    for (o, lane) in out.iter_mut().zip(l) {
+        *o = sum(lane);
+    }
+    (sum(drho), Mat3::from_row_slice(&out))
+}
+
+/// [`super::rates_packed::soil_acceleration_packed`] of particle `i` over Verlet lists.
+///
+/// # Safety
+/// As [`soil_continuity`], for `SoilMomentumIn` (14 `f64`, `repr(C)`).
+#[target_feature(enable = "avx2")]
+pub unsafe fn soil_acceleration(
+    v: &SoilPass,
+    rec: &[SoilMomentumIn],
+    lists: &VerletLists,
+    i: usize,
+) -> (Vec3, u32) {
+    const STRIDE: i32 = (std::mem::size_of::<SoilMomentumIn>() / 8) as i32;
+    let s = &v.soil;
+    let ri = &rec[i];
+    let c = Reach::new(&v.kernel, lists, &ri.pos);
+    let base = rec.as_ptr() as *const f64;
+    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
+    let vi = [
+        _mm256_set1_pd(ri.visc_vel.x),
+        _mm256_set1_pd(ri.visc_vel.y),
+        _mm256_set1_pd(ri.visc_vel.z),
+    ];
+    let si = ri.s.map(|e| _mm256_set1_pd(e));
+    let rhoi = _mm256_set1_pd(ri.rho);
+    let h = v.kernel.h;
+    let (vh, eps, half) = (
+        _mm256_set1_pd(h),
+        _mm256_set1_pd(0.01 * h * h),
+        _mm256_set1_pd(0.5),
+    );
+    let (alpha_c, beta) = (
+        _mm256_set1_pd(-s.alpha * s.wave_speed),
+        _mm256_set1_pd(s.beta),
+    );
+    let zero = _mm256_setzero_pd();
+    let mut a = [zero; 3];
+    let mut pairs = 0;
+    for chunk in lists.list(i).chunks(4) {
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
+            continue;
+        };
+        pairs += q.count;
+        let x = [q.dx, q.dy, q.dz];
+        let vx = add(
+            add(
+                mul(sub(vi[0], g(&q, 3)), x[0]),
+                mul(sub(vi[1], g(&q, 4)), x[1]),
+            ),
+            mul(sub(vi[2], g(&q, 5)), x[2]),
+        );
+        // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`).
+        let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
+        let pi = if _mm256_movemask_pd(viscous) != 0 {
+            let mu = _mm256_div_pd(mul(vh, vx), add(mul(q.r, q.r), eps));
+            let rho_mean = mul(half, add(rhoi, g(&q, 6)));
+            let pi = _mm256_div_pd(add(mul(alpha_c, mu), mul(mul(beta, mu), mu)), rho_mean);
+            _mm256_and_pd(pi, viscous)
+        } else {
+            zero
+        };
+        let sj = |k: usize| add(si[k], g(&q, 8 + k));
+        let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
+        let (xy, xz, yz) = (sj(3), sj(4), sj(5));
+        let t = [
+            add(add(mul(xx, x[0]), mul(xy, x[1])), mul(xz, x[2])),
+            add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])),
+            add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])),
+        ];
+        let k = _mm256_and_pd(mul(g(&q, 7), q.f), q.inside);
+        for d in 0..3 {
+            a[d] = add(a[d], mul(t[d], k));
+        }
+    }
+    (
+        Vec3::new(sum(a[0]), sum(a[1]), sum(a[2])) + v.gravity,
+        pairs,
+    )
+}
