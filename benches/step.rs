@@ -1,14 +1,15 @@
 //! Criterion benches (`cargo bench --bench step`): the neighbour build (counting sort, reorder
-//! and, for water, the Verlet lists), each pass of the step (walls, force, continuity), the
-//! neighbour search of a pass without its pair physics, and one whole step, for the `bench`
-//! command's water dam break and soil block (src/bench.rs) at about 20k, 200k and 1M particles.
+//! and the Verlet lists), each pass of the step (walls, force, continuity; for soil also in the
+//! reference form of `physics::soil::rates`), the neighbour search of a pass without its pair
+//! physics, and one whole step, for the `bench` command's water dam break, soil block and
+//! periodic soil box (src/bench.rs) at about 20k, 200k and 1M particles.
 //! `SPHPMS_BENCH_SIZES=20000,200000` limits the sizes (the 1M scenes take a few minutes).
 use criterion::{criterion_group, criterion_main, Criterion};
 use sphpms::bench::{build, SceneType};
 use sphpms::particles::Kind;
 use sphpms::solver::{Solver, Stage};
 
-/// The neighbour search of a pass (water: the Verlet lists; soil: the cell scan) for every
+/// The neighbour search of a pass (the Verlet lists) for every
 /// medium and body particle with no pair physics: what a pass costs before its physics (the
 /// sum of the distances `r` it hands to the pair closure, so that the in-support branch and the
 /// square root stay as in a pass).
@@ -34,7 +35,7 @@ fn sizes() -> Vec<usize> {
 }
 
 fn benches(c: &mut Criterion) {
-    for kind in [SceneType::Water, SceneType::Soil] {
+    for kind in [SceneType::Water, SceneType::Soil, SceneType::SoilBox] {
         for size in sizes() {
             let mut solver = build(kind, size).expect("bench scene");
             // Two steps first, so that the state is one of a running scene.
@@ -52,11 +53,27 @@ fn benches(c: &mut Criterion) {
             ] {
                 group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
             }
+            if solver.scene.soil.is_some() {
+                solver.soil_reference = true;
+                for (name, stage) in [
+                    ("force pass, reference form", Stage::Force),
+                    ("continuity pass, reference form", Stage::Continuity),
+                ] {
+                    group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
+                }
+                solver.soil_reference = false;
+            }
             group.bench_function("neighbour search alone (no pair physics)", |b| {
                 b.iter(|| std::hint::black_box(scan_only(&solver)))
             });
+            // Criterion runs thousands of steps: a bench flow that has run its course (the dam
+            // break's water splashing past the runaway limit) starts again.
             group.bench_function("full step", |b| {
-                b.iter(|| solver.step(1.0).expect("stable"))
+                b.iter(|| {
+                    if solver.step(1.0).is_err() {
+                        solver = build(kind, size).expect("bench scene");
+                    }
+                })
             });
             group.finish();
         }

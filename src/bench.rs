@@ -392,8 +392,7 @@ fn rows_of(rows: &[Row], kind: SceneType, threads: usize) -> Vec<&Row> {
 
 /// Speed-up from 1 thread to `threads` of a scene type, at the size measured on both.
 fn speed_up(rows: &[Row], kind: SceneType, threads: usize) -> Option<(f64, usize)> {
-    let one = rows_of(rows, kind, 1);
-    let one = one.first()?;
+    let one = near_200k(rows, kind, 1)?;
     let many = rows_of(rows, kind, threads)
         .into_iter()
         .find(|r| r.particles == one.particles)?;
@@ -421,6 +420,18 @@ fn spread(rows: &[Row], kind: SceneType, threads: usize) -> Option<f64> {
     Some(hi / lo - 1.0)
 }
 
+/// The speed targets at about 200k particles on the bench's threads (issue 22): scene type,
+/// M particle-steps/s and, where set, M pair interactions/s.
+const SPEED_TARGETS: [(SceneType, f64, Option<f64>); 4] = [
+    (SceneType::Water, 3.0, Some(80.0)),
+    (SceneType::Soil, 2.8, Some(90.0)),
+    (SceneType::SoilWithBody, 2.8, Some(90.0)),
+    (SceneType::SoilBox, 2.8, Some(90.0)),
+];
+
+/// The particle counts of a small scene (the README's `resting-body` has 3 060).
+const SMALL: (usize, usize) = (2_000, 20_500);
+
 /// The row of a scene type nearest 200k particles (the size of the speed targets).
 fn near_200k(rows: &[Row], kind: SceneType, threads: usize) -> Option<&Row> {
     rows_of(rows, kind, threads)
@@ -428,7 +439,7 @@ fn near_200k(rows: &[Row], kind: SceneType, threads: usize) -> Option<&Row> {
         .min_by_key(|r| r.particles.abs_diff(200_000))
 }
 
-/// The table's figures against the performance targets of the project (issue 6): a Markdown
+/// The table's figures against the performance targets of the project: a Markdown
 /// table of target, measured value and whether it holds. The flatness target is checked on the
 /// periodic boxes, whose make-up does not change with size; the tanks' spreads are shown too
 /// (their share of cheap wall particles falls from about two thirds at 20k to a quarter at 1M).
@@ -442,29 +453,58 @@ pub fn checks(rows: &[Row], threads: usize) -> String {
         };
         s += &format!("| {target} | {measured} | {mark} |\n");
     };
-    // Speeds at 100k-200k particles (M particle-steps/s), and the water's pair interactions.
-    for (kind, target) in [(SceneType::Water, 1.5), (SceneType::Soil, 0.6)] {
+    // Speeds at about 200k particles: particle-steps and pair interactions per second.
+    for (kind, steps, pairs) in SPEED_TARGETS {
         if let Some(r) = near_200k(rows, kind, threads) {
             line(
                 format!(
-                    "{}, {} particles: ≥ {target} M particle-steps/s",
+                    "{}, {} particles: ≥ {steps} M particle-steps/s",
                     kind.name(),
                     r.particles
                 ),
                 format!("{:.3} M", r.particle_steps_per_s / 1e6),
-                Some(r.particle_steps_per_s >= target * 1e6),
+                Some(r.particle_steps_per_s >= steps * 1e6),
             );
+            if let Some(pairs) = pairs {
+                line(
+                    format!(
+                        "{}, {} particles: ≥ {pairs} M pair interactions/s",
+                        kind.name(),
+                        r.particles
+                    ),
+                    format!("{:.1} M", r.interactions_per_s / 1e6),
+                    Some(r.interactions_per_s >= pairs * 1e6),
+                );
+            }
         }
     }
-    if let Some(r) = near_200k(rows, SceneType::Water, threads) {
-        line(
-            format!(
-                "water dam break, {} particles: ≥ 80 M pair interactions/s",
-                r.particles
-            ),
-            format!("{:.1} M", r.interactions_per_s / 1e6),
-            Some(r.interactions_per_s >= 80e6),
-        );
+    // Small scenes (2k-20k particles) no slower per particle-step than the same scene type at
+    // about 200k, on the bench's threads and on 1.
+    for kind in SceneType::ALL {
+        for t in [threads, 1] {
+            let Some(big) = near_200k(rows, kind, t).filter(|r| r.particles > SMALL.1) else {
+                continue;
+            };
+            for r in rows_of(rows, kind, t)
+                .into_iter()
+                .filter(|r| (SMALL.0..=SMALL.1).contains(&r.particles))
+            {
+                line(
+                    format!(
+                        "{}, {} particles, {t} thread(s): no slower per particle-step than at {}",
+                        kind.name(),
+                        r.particles,
+                        big.particles
+                    ),
+                    format!(
+                        "{:.3} M against {:.3} M",
+                        r.particle_steps_per_s / 1e6,
+                        big.particle_steps_per_s / 1e6
+                    ),
+                    Some(r.particle_steps_per_s >= big.particle_steps_per_s),
+                );
+            }
+        }
     }
     for kind in SceneType::ALL {
         if let Some((x, n)) = speed_up(rows, kind, threads) {

@@ -53,7 +53,7 @@ pub enum Command {
     /// written to OUT/bench.csv and OUT/bench.md.
     Bench {
         /// Approximate particle counts of the scenes.
-        #[arg(long, value_delimiter = ',', default_values_t = [20_000usize, 200_000, 1_000_000])]
+        #[arg(long, value_delimiter = ',', default_values_t = [3_000usize, 20_000, 200_000, 1_000_000])]
         sizes: Vec<usize>,
         /// Timed steps per measurement, at every size (at least 10).
         #[arg(long, default_value_t = 20)]

@@ -194,7 +194,8 @@ fn bench(
                 _ => 1,
             };
             plan.push((kind, n, k, threads, repeats));
-            if threads > 1 && n == sizes[sizes.len() / 2] {
+            // 1-thread rows at the middle size (the speed-up) and at the smallest (small scenes).
+            if threads > 1 && (n == sizes[sizes.len() / 2] || n == sizes[0]) {
                 plan.push((kind, n, k, 1, repeats));
             }
         }

@@ -92,7 +92,16 @@ fn bytes_needed(particles: usize, n: &crate::scenario::schema::Numerics) -> u64 
 }
 
 /// Runs a loaded scenario to its end time (or, with `opts.resume`, from its checkpoint).
+///
+/// The run's loop runs on a worker of the thread pool, not on the calling thread: a parallel
+/// loop started from outside the pool hands its work to a worker and sleeps until it is done,
+/// two context switches per loop (about 15 loops a step), which cost a 3k-particle scene a
+/// fifth of its time on 1 thread. Results do not change (each loop writes its own slots).
 pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
+    rayon::scope(|_| run_on_worker(loaded, opts))
+}
+
+fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     let file = loaded.path.display().to_string();
     let sc = &loaded.scenario;
     let scene = Scene::build(sc).map_err(|m| RunError::Input(format!("{file}: {m}")))?;

@@ -33,15 +33,16 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
         row(SceneType::Water, 2, 20_000, 4.0e6),
         row(SceneType::Water, 2, 200_000, 2.0e6),
         row(SceneType::Water, 1, 200_000, 1.0e6),
+        row(SceneType::Water, 1, 20_000, 0.9e6),
         row(SceneType::SoilBox, 2, 20_000, 0.70e6),
         row(SceneType::SoilBox, 2, 195_000, 0.80e6),
         row(SceneType::SoilBox, 1, 195_000, 0.50e6),
         row(SceneType::SoilBox, 2, 1_000_000, 0.75e6),
     ];
     let text = checks(&rows, 2);
-    // 2.0 M at 200k with 50 pairs each: 100 M interactions/s.
+    // 2.0 M at 200k with 50 pairs each: 100 M interactions/s; under the 3 M target.
     assert!(
-        line(&text, "water dam break, 200000 particles: ≥ 1.5 M").ends_with("| 2.000 M | yes |")
+        line(&text, "water dam break, 200000 particles: ≥ 3 M").ends_with("| 2.000 M | **no** |")
     );
     assert!(line(&text, "water dam break, 200000 particles: ≥ 80 M").contains("| 100.0 M | yes |"));
     assert!(line(&text, "water dam break, 200000 particles: speed-up").contains("| 2.00 | yes |"));
@@ -54,6 +55,23 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
     assert!(line(&text, "soil box (periodic): cost").contains("| 14.3 % apart | yes |"));
     // The tank's 4.0 M against 2.0 M is shown, not checked.
     assert!(line(&text, "water dam break: cost").contains("| 100.0 % apart | (shown) |"));
+    // The small scene: faster than at 200k on 2 threads, slower on 1.
+    assert!(line(
+        &text,
+        "water dam break, 20000 particles, 2 thread(s): no slower"
+    )
+    .contains("| 4.000 M against 2.000 M | yes |"));
+    assert!(line(
+        &text,
+        "water dam break, 20000 particles, 1 thread(s): no slower"
+    )
+    .contains("| 0.900 M against 1.000 M | **no** |"));
+    // 0.70 M at 20k is under 0.80 M at 195k.
+    assert!(
+        line(&text, "soil box (periodic), 20000 particles, 2 thread(s)").contains("| **no** |")
+    );
+    assert!(line(&text, "soil box (periodic), 195000 particles: ≥ 90 M")
+        .contains("| 40.0 M | **no** |"));
     // No soil block rows: no soil target.
     assert!(!text.contains("soil block,"));
 }
