@@ -226,13 +226,22 @@ impl Observer for Floating {
                 "relative error of the equilibrium draft against Archimedes' draft with the load",
             ),
         );
+        let from_surface = surface - (rest - 0.5 * self.height);
         m.insert(key("water_level_measured"), Metric::new(surface, "m", "water level at the end, away from the body: the median over x-columns of one spacing, farther than the body's width from its centre, of the highest medium particle, plus half a spacing"));
         m.insert(
             key("draft_from_measured_level"),
             Metric::new(
-                surface - (rest - 0.5 * self.height),
+                from_surface,
                 "m",
                 "the measured water level minus the body's bottom at rest",
+            ),
+        );
+        m.insert(
+            key("draft_measured_rel_error"),
+            Metric::new(
+                (from_surface - loaded) / loaded,
+                "-",
+                "relative error of the draft from the measured water level against Archimedes' draft with the load",
             ),
         );
         m.insert(
