@@ -48,6 +48,9 @@ fn water_scene_is_identical_on_one_and_two_threads() {
 #[test]
 fn soil_scene_with_a_body_is_identical_on_one_and_two_threads() {
     compare("resting-body", "0.01", &[]);
+    // The small scene (3 060 particles) with its body thrown into the soil, so that its
+    // Verlet lists are rebuilt (7 builds in 0.06 s).
+    compare("resting-body", "0.06", &["bodies.0.velocity=[3,-3,0]"]);
 }
 
 #[test]
