@@ -579,7 +579,7 @@ where
                 )))
                 .map_err(|e| e.to_string())?;
             let text = if v.is_finite() {
-                format!("{v:.3e}")
+                cell_label(v)
             } else {
                 "-".into()
             };
@@ -607,6 +607,18 @@ fn level_label(levels: &[String], v: f64) -> String {
         levels.get(k as usize).cloned().unwrap_or_default()
     } else {
         String::new()
+    }
+}
+
+/// A heat-map cell's value with four significant digits: plain between 0.01 and 10⁴ (`87.82`,
+/// `0.5200`), in exponent form outside that range (`1.234e-5`).
+fn cell_label(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-2..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
     }
 }
 
