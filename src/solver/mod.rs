@@ -3,9 +3,8 @@
 //! integrate the density-velocity acoustic oscillation by forward Euler, which makes a
 //! hydrostatic column blow up):
 //! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
-//! 2. sort particles by cell (counting sort) and rebuild the cell list: soil scenes every step,
-//!    water scenes only when their Verlet lists stop holding (`neighbors::verlet_list`), and
-//!    then with the lists;
+//! 2. sort particles by cell (counting sort) and rebuild the cell list and the Verlet lists,
+//!    only when the lists stop holding (`neighbors::verlet_list`);
 //! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
 //!    (soil) and ghost velocity of every wall particle, gathered from the medium; then the
 //!    medium's state extrapolated onto the particles of interface-coupled bodies (`interface`);
