@@ -170,3 +170,27 @@ pub(crate) fn sum(v: __m256d) -> Real {
     unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
     (a[0] + a[1]) + (a[2] + a[3])
 }
+
+/// `v` in all four lanes of each component.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn splat3(v: &Vec3) -> [__m256d; 3] {
+    [
+        _mm256_set1_pd(v.x),
+        _mm256_set1_pd(v.y),
+        _mm256_set1_pd(v.z),
+    ]
+}
+
+/// `(a - b)·x` in each lane, summed as `(x + y) + z` like the scalar passes' dot products.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn diff_dot(a: &[__m256d; 3], b: [__m256d; 3], x: &[__m256d; 3]) -> __m256d {
+    _mm256_add_pd(
+        _mm256_add_pd(
+            _mm256_mul_pd(_mm256_sub_pd(a[0], b[0]), x[0]),
+            _mm256_mul_pd(_mm256_sub_pd(a[1], b[1]), x[1]),
+        ),
+        _mm256_mul_pd(_mm256_sub_pd(a[2], b[2]), x[2]),
+    )
+}

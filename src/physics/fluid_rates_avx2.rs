@@ -12,7 +12,7 @@
 //! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
 //! take one vector instruction where the scalar passes take four (docs/performance.md).
 
-use super::avx2_quad::{entries, quad, sum, Quad, Reach};
+use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::math::{Real, Vec3};
 use crate::neighbors::VerletLists;
@@ -42,11 +42,7 @@ pub unsafe fn water_continuity(
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let base = rec.as_ptr() as *const f64;
     let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
-    let (uxi, uyi, uzi) = (
-        _mm256_set1_pd(ri.vel.x),
-        _mm256_set1_pd(ri.vel.y),
-        _mm256_set1_pd(ri.vel.z),
-    );
+    let vi = splat3(&ri.vel);
     let rhoi = _mm256_set1_pd(ri.rho);
     let zero = _mm256_setzero_pd();
     let (gx, gy, gz) = (
@@ -64,13 +60,7 @@ pub unsafe fn water_continuity(
         let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
             continue;
         };
-        let dot = _mm256_add_pd(
-            _mm256_add_pd(
-                _mm256_mul_pd(_mm256_sub_pd(uxi, g(&q, 3)), q.dx),
-                _mm256_mul_pd(_mm256_sub_pd(uyi, g(&q, 4)), q.dy),
-            ),
-            _mm256_mul_pd(_mm256_sub_pd(uzi, g(&q, 5)), q.dz),
-        );
+        let dot = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &[q.dx, q.dy, q.dz]);
         let term = _mm256_mul_pd(_mm256_mul_pd(g(&q, 6), dot), q.f);
         acc = _mm256_add_pd(acc, _mm256_and_pd(term, q.inside));
         if !diffusion {
@@ -121,11 +111,7 @@ pub unsafe fn water_acceleration(
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
     let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
-    let (uxi, uyi, uzi) = (
-        _mm256_set1_pd(ri.visc_vel.x),
-        _mm256_set1_pd(ri.visc_vel.y),
-        _mm256_set1_pd(ri.visc_vel.z),
-    );
+    let vi = splat3(&ri.visc_vel);
     let (rhoi, pi_term, ci) = (
         _mm256_set1_pd(ri.rho),
         _mm256_set1_pd(ri.p_rho2),
@@ -151,13 +137,7 @@ pub unsafe fn water_acceleration(
         let mut coef = _mm256_add_pd(pi_term, g(&q, 8));
         // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`), of the neighbours the
         // viscosity sees (not free-slip walls).
-        let vx = _mm256_add_pd(
-            _mm256_add_pd(
-                _mm256_mul_pd(_mm256_sub_pd(uxi, g(&q, 3)), q.dx),
-                _mm256_mul_pd(_mm256_sub_pd(uyi, g(&q, 4)), q.dy),
-            ),
-            _mm256_mul_pd(_mm256_sub_pd(uzi, g(&q, 5)), q.dz),
-        );
+        let vx = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &[q.dx, q.dy, q.dz]);
         let mut viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
         if !ghosts {
             let wall = _mm256_cmp_pd::<_CMP_GT_OQ>(g(&q, 10), zero);

@@ -8,7 +8,7 @@
 use super::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::VerletLists;
-use crate::physics::avx2_quad::{entries, quad, sum, Quad, Reach};
+use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use std::arch::x86_64::*;
 
 #[inline]
@@ -46,11 +46,7 @@ pub unsafe fn soil_continuity(
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
     let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
-    let vi = [
-        _mm256_set1_pd(ri.vel.x),
-        _mm256_set1_pd(ri.vel.y),
-        _mm256_set1_pd(ri.vel.z),
-    ];
+    let vi = splat3(&ri.vel);
     let zero = _mm256_setzero_pd();
     let mut drho = zero;
     let mut l = [zero; 9];
@@ -59,13 +55,7 @@ pub unsafe fn soil_continuity(
             continue;
         };
         let x = [q.dx, q.dy, q.dz];
-        let dot = add(
-            add(
-                mul(sub(vi[0], g(&q, 3)), x[0]),
-                mul(sub(vi[1], g(&q, 4)), x[1]),
-            ),
-            mul(sub(vi[2], g(&q, 5)), x[2]),
-        );
+        let dot = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &x);
         let f = _mm256_and_pd(q.f, q.inside);
         drho = add(drho, mul(mul(g(&q, 9), f), dot));
         let k = mul(g(&q, 10), f);
@@ -100,11 +90,7 @@ pub unsafe fn soil_acceleration(
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
     let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
-    let vi = [
-        _mm256_set1_pd(ri.visc_vel.x),
-        _mm256_set1_pd(ri.visc_vel.y),
-        _mm256_set1_pd(ri.visc_vel.z),
-    ];
+    let vi = splat3(&ri.visc_vel);
     let si = ri.s.map(|e| _mm256_set1_pd(e));
     let rhoi = _mm256_set1_pd(ri.rho);
     let h = v.kernel.h;
@@ -126,13 +112,7 @@ pub unsafe fn soil_acceleration(
         };
         pairs += q.count;
         let x = [q.dx, q.dy, q.dz];
-        let vx = add(
-            add(
-                mul(sub(vi[0], g(&q, 3)), x[0]),
-                mul(sub(vi[1], g(&q, 4)), x[1]),
-            ),
-            mul(sub(vi[2], g(&q, 5)), x[2]),
-        );
+        let vx = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &x);
         // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`).
         let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
         let pi = if _mm256_movemask_pd(viscous) != 0 {
