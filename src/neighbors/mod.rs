@@ -14,6 +14,19 @@ pub trait Located {
     fn position(&self) -> Vec3;
 }
 
+/// [`Located`] for packed records whose position is their field `pos`.
+#[macro_export]
+macro_rules! located_by_pos {
+    ($($t:ty),+) => {
+        $(impl $crate::neighbors::Located for $t {
+            #[inline(always)]
+            fn position(&self) -> $crate::math::Vec3 {
+                self.pos
+            }
+        })+
+    };
+}
+
 impl Located for Vec3 {
     #[inline(always)]
     fn position(&self) -> Vec3 {

@@ -18,7 +18,7 @@
 use super::viscosity::monaghan_pi;
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::{Located, Neighbors};
+use crate::neighbors::Neighbors;
 use crate::scenario::build::WaterModel;
 use crate::scenario::schema::Diffusion;
 
@@ -55,19 +55,7 @@ pub struct ContinuityIn {
     pub medium: Real,
 }
 
-impl Located for MomentumIn {
-    #[inline(always)]
-    fn position(&self) -> Vec3 {
-        self.pos
-    }
-}
-
-impl Located for ContinuityIn {
-    #[inline(always)]
-    fn position(&self) -> Vec3 {
-        self.pos
-    }
-}
+crate::located_by_pos!(MomentumIn, ContinuityIn);
 
 /// What a water pass reads besides the particles' records.
 #[derive(Clone, Copy, Debug)]

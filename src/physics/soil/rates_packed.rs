@@ -15,7 +15,7 @@
 
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::{Located, Neighbors};
+use crate::neighbors::Neighbors;
 use crate::scenario::build::SoilModel;
 
 /// What the soil force pass reads of a particle.
@@ -45,19 +45,7 @@ pub struct SoilContinuityIn {
     pub volume: Real,
 }
 
-impl Located for SoilMomentumIn {
-    #[inline(always)]
-    fn position(&self) -> Vec3 {
-        self.pos
-    }
-}
-
-impl Located for SoilContinuityIn {
-    #[inline(always)]
-    fn position(&self) -> Vec3 {
-        self.pos
-    }
-}
+crate::located_by_pos!(SoilMomentumIn, SoilContinuityIn);
 
 impl SoilMomentumIn {
     pub fn new(pos: Vec3, visc_vel: Vec3, rho: Real, mass: Real, stress: &Mat3) -> Self {
