@@ -10,27 +10,28 @@
 //! at `det M_i = 0.8` (a full support gives `det M ≈ 0.95-1`). In a plane the same holds for
 //! the 2×2 matrix of the x-y plane.
 
-use super::fluid_rates::MomentumIn;
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real};
-use crate::neighbors::Neighbors;
+use crate::neighbors::{Located, Neighbors};
 
 /// `det M` below which the correction is off, and above which it is whole.
 const DET_OFF: Real = 0.4;
 const DET_FULL: Real = 0.8;
 
-/// The correction matrix `L_i` of particle `i` (walls and bodies included as neighbours).
+/// The correction matrix `L_i` of particle `i` (walls and bodies included as neighbours), for
+/// the positions of the records `at` and the neighbours' volumes `volume(j) = m_j / ρ_j`.
 #[inline]
-pub fn correction_matrix(
+pub fn correction_matrix<T: Located>(
     kernel: &Kernel,
-    rec: &[MomentumIn],
+    at: &[T],
+    volume: impl Fn(usize) -> Real,
     cells: &impl Neighbors,
     i: usize,
 ) -> Mat3 {
     let mut m = Mat3::zeros();
-    cells.for_each_neighbor(i, rec, |j, xij, r| {
+    cells.for_each_neighbor(i, at, |j, xij, r| {
         // (x_j - x_i) ⊗ ∇_i W_ij = -x_ij ⊗ x_ij F(r).
-        let c = -rec[j].mass / rec[j].rho * kernel.dw_dr_over_r(r);
+        let c = -volume(j) * kernel.dw_dr_over_r(r);
         m += (xij * c) * xij.transpose();
     });
     // A plane scene has no neighbour off z = 0: its moment along z is empty, and the plane's

@@ -41,6 +41,8 @@ pub struct SoilModel {
     pub art_exponent: Real,
     /// P-wave speed (m/s).
     pub wave_speed: Real,
+    /// Bonet & Lok kernel gradient correction of the momentum equation.
+    pub gradient_correction: bool,
 }
 
 /// A block as built (for observers that measure against its initial geometry).
@@ -236,6 +238,8 @@ impl Scene {
                     }),
                     art_exponent: kernel.w(0.0) / kernel.w(dx),
                     wave_speed: dp.wave_speed(m.density),
+                    gradient_correction: m.gradient_correction
+                        == schema::GradientCorrection::BonetLok,
                 })
             }
             _ => None,

@@ -151,6 +151,10 @@ pub struct Soil {
     /// Artificial stress coefficient ε (-); default 0.5 for cohesive soil, 0 (off) otherwise.
     #[serde(default)]
     pub artificial_stress: Option<f64>,
+    /// Kernel gradient correction of the momentum equation: none, or bonet-lok (Bonet & Lok
+    /// 1999), which holds a geostatic stress field in discrete equilibrium.
+    #[serde(default)]
+    pub gradient_correction: GradientCorrection,
 }
 
 fn default_soil_alpha() -> f64 {
@@ -206,7 +210,7 @@ pub enum Diffusion {
     Fourtakas,
 }
 
-/// Kernel gradient correction of the water momentum equation.
+/// Kernel gradient correction of the momentum equation (water and soil).
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum GradientCorrection {

@@ -152,7 +152,7 @@ pub struct Solver {
     /// Run the soil passes in their reference form (`physics::soil::rates`), for the tests.
     pub soil_reference: bool,
     art: Vec<Mat3>,
-    /// Bonet & Lok gradient correction matrix of each particle (water scenes that ask for it).
+    /// Bonet & Lok gradient correction matrix of each particle (scenes that ask for it).
     correction: Vec<Mat3>,
     /// Rate of density change Dρ/Dt of each particle in this step (kg/m³/s).
     drho: Vec<Real>,
@@ -355,7 +355,7 @@ impl Solver {
 
     /// The form the pair passes run in, for the run's summary: `"avx2"` or `"scalar"`, chosen
     /// by the CPU and the kernel; water's force pass with the gradient correction and soil's
-    /// passes with artificial stress or Coulomb walls are scalar.
+    /// passes with artificial stress, Coulomb walls or the gradient correction are scalar.
     pub fn pair_passes(&self) -> &'static str {
         match self.medium {
             Medium::Water(w) => self.passes.name(w.gradient_correction),

@@ -70,6 +70,7 @@ impl Solver {
             wall_friction: self.scene.wall_friction.map(|mu| (mu, dt)),
             wall_face: &self.scene.wall_face,
             id: &p.id,
+            correction: &self.correction,
         }
     }
 
@@ -82,9 +83,13 @@ impl Solver {
     }
 
     /// Whether the soil passes run in their fast form (`rates_packed`): not with artificial
-    /// stress or Coulomb walls, which only `rates` has, nor when a test asks for `rates`.
+    /// stress, Coulomb walls or the gradient correction, which only `rates` has, nor when a
+    /// test asks for `rates`.
     pub(super) fn soil_fast(&self, s: SoilModel) -> bool {
-        s.art_epsilon == 0.0 && self.scene.wall_friction.is_none() && !self.soil_reference
+        s.art_epsilon == 0.0
+            && !s.gradient_correction
+            && self.scene.wall_friction.is_none()
+            && !self.soil_reference
     }
 
     /// Stage 3: wall pressure (or stress), density and ghost velocity from the medium.
@@ -327,7 +332,8 @@ impl Solver {
                         (&self.scene.kernel, &self.lists, &self.momentum_in);
                     par_map(&mut corr, |i| {
                         if records[i].wall == 0.0 {
-                            correction_matrix(kernel, records, cells, i)
+                            let volume = |j: usize| records[j].mass / records[j].rho;
+                            correction_matrix(kernel, records, volume, cells, i)
                         } else {
                             Mat3::identity()
                         }
@@ -376,6 +382,19 @@ impl Solver {
                 });
             }
             Medium::Soil(s) => {
+                if s.gradient_correction {
+                    // From every particle's own volume, before the interface bodies' state is
+                    // swapped in; walls too have a matrix, though only their neighbours use it.
+                    let mut corr = std::mem::take(&mut self.correction);
+                    corr.resize(acc.len(), Mat3::identity());
+                    let p = &self.scene.particles;
+                    let (kernel, cells, pos, mass, rho) =
+                        (&self.scene.kernel, &self.lists, &p.pos, &p.mass, &p.rho);
+                    par_map(&mut corr, |i| {
+                        correction_matrix(kernel, pos, |j| mass[j] / rho[j], cells, i)
+                    });
+                    self.correction = corr;
+                }
                 if s.art_epsilon > 0.0 {
                     let p = &self.scene.particles;
                     self.art.resize(p.len(), Mat3::zeros());

@@ -115,6 +115,7 @@ poisson_ratio = 0.3
 friction_angle = 30.0
 cohesion = 0.0
 dilatancy_angle = 0.0
+gradient_correction = "bonet-lok"
 [[blocks]]
 name = "bed"
 material = "sand"
@@ -138,16 +139,17 @@ slip = "no-slip"
 
 #[test]
 fn a_body_held_in_geostatic_soil_feels_the_weight_of_the_soil_it_displaces() {
-    // Measured at this resolution (Δd 1 cm, the box 8 x 4 particles across): 0.961 at the
-    // seed's h = 1.2 Δd (1.039 at h = 1.5 Δd); the seed's coupling gives 0.559 for this body
-    // of 1000 kg/m³. The 1 % of the issue is not reached in soil at this resolution.
+    // Δd 1 cm, the box 8 x 4 particles across, with the Bonet & Lok correction: 1.0095 of
+    // ρ_s g V (0.9997 at the first step; the bed then settles at the box's lower corners,
+    // docs/cases.md). Without the correction 0.961: the pair sums' 2 % lattice bias leaves
+    // the geostatic bed out of equilibrium, and the bed sags away from the held box.
     let mut first = None;
     for ratio in [0.1, 0.5, 0.8, 2.0, 5.0] {
         let sets = [format!("bodies.0.density={}", 1800.0 * ratio)];
         let f = held_force(SOIL_BED, &sets, 1800.0, 0.1);
         println!("body/soil {ratio}: force / (rho_s g V) = {f:.5}");
         assert!(
-            (f - 1.0).abs() < 0.05,
+            (f - 1.0).abs() < 0.01,
             "body/soil {ratio}: force {f} x the soil's weight"
         );
         let f0 = *first.get_or_insert(f);

@@ -57,3 +57,38 @@ fn fcc_column_is_pushed_up_by_its_gradient_bias() {
     eprintln!("interior a_y / g, fcc, plain gradient: {fcc:.3e}");
     assert!(fcc > 0.008 && fcc < 0.02, "fcc a_y/g = {fcc}");
 }
+
+/// Mean vertical acceleration over g of the soil column's particles after the first force pass
+/// (the plane column of `soil-column`, started geostatic), over the particles whose neighbours
+/// all have a full support: none within two supports of the free surface, where the
+/// correction fades out.
+fn soil_interior_acceleration(correction: &str) -> f64 {
+    let sets = [format!("materials.0.gradient_correction={correction}")];
+    let loaded = scenario::load(&scenario_path("soil-column"), &sets).unwrap();
+    let dx = loaded.scenario.numerics.spacing;
+    let scene = Scene::build(&loaded.scenario).unwrap();
+    let mut s = Solver::new(scene, 0.2, None).unwrap();
+    s.step(1e-9).unwrap();
+    let p = &s.scene.particles;
+    let (mut sum, mut n) = (0.0, 0);
+    for i in 0..p.len() {
+        let y = p.pos[i].y;
+        if p.kind[i] == Kind::Medium && y > 3.0 * dx && y < 1.0 - 5.5 * dx {
+            sum += s.acc[i].y / 9.81;
+            n += 1;
+        }
+    }
+    assert!(n > 100);
+    sum / n as f64
+}
+
+/// A geostatic soil column is held in discrete equilibrium by the corrected gradient; the plain
+/// one lets it sink at its lattice bias (the 2D cubic spline's first moment at h = 1.2 Δd).
+#[test]
+fn gradient_correction_balances_the_geostatic_soil_column() {
+    let plain = soil_interior_acceleration("none");
+    let corrected = soil_interior_acceleration("bonet-lok");
+    eprintln!("soil interior a_y / g: plain {plain:.3e}, corrected {corrected:.3e}");
+    assert!(plain < -0.005, "plain a_y/g = {plain}");
+    assert!(corrected.abs() < 1e-12, "corrected a_y/g = {corrected}");
+}

@@ -55,6 +55,7 @@ fn compare(s: &Solver) -> Vec<[f64; 3]> {
         wall_friction: None,
         wall_face: &s.scene.wall_face,
         id: &p.id,
+        correction: &[],
     };
     let mom: Vec<SoilMomentumIn> = (0..p.len())
         .map(|i| SoilMomentumIn::new(p.pos[i], p.vel[i], p.rho[i], p.mass[i], &p.stress[i]))

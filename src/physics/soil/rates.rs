@@ -7,6 +7,9 @@
 //!   free-slip walls the mirror image `ṽ_w - 2 (ṽ_w·n) n` (so a particle falling onto the wall
 //!   is compressed, one sliding along it is not sheared) with the extrapolated stress reflected
 //!   too (`walls_adami2012::WallSums::mirrored`);
+//! - with the Bonet & Lok (1999) gradient correction (`gradient_correction_bonet_lok1999`),
+//!   `∇W` of a pair of moving particles becomes `½ (L_i + L_j) ∇W` (opposite pair forces, so
+//!   momentum is kept) and of a wall pair `L_i ∇W`, as in the water's pass;
 //! - Coulomb walls (`slip = "coulomb"`) are no-slip walls in `L` and the viscosity, but their
 //!   pairs' acceleration goes through `wall_friction_coulomb` (normal push kept, shear replaced
 //!   by friction).
@@ -33,6 +36,8 @@ pub struct SoilView<'a> {
     /// Face of each wall particle by particle id (Coulomb and free-slip walls, else empty).
     pub wall_face: &'a [WallFace],
     pub id: &'a [u32],
+    /// Bonet & Lok correction matrix of each particle (empty: no correction).
+    pub correction: &'a [Mat3],
 }
 
 /// Momentum of soil particle `i`, and its in-support neighbour count.
@@ -60,6 +65,7 @@ pub fn soil_acceleration_over(
     let coulomb = v.wall_friction.is_some();
     let mut walls = CoulombWall::default();
     let mut pairs = 0u32;
+    let corrected = !v.correction.is_empty();
     cells.for_each_neighbor(i, v.f.pos, |j, xij, r| {
         if !keep(j) {
             return;
@@ -89,7 +95,14 @@ pub fn soil_acceleration_over(
             let f = (v.f.kernel.w(r) / v.w_dx).powf(n_exp);
             t += (v.art[i] + v.art[j]) * f;
         }
-        let grad = v.f.kernel.grad(&xij, r);
+        let mut grad = v.f.kernel.grad(&xij, r);
+        if corrected {
+            grad = if v.f.kind[j] == Kind::Wall {
+                v.correction[i] * grad
+            } else {
+                (v.correction[i] + v.correction[j]) * grad * 0.5
+            };
+        }
         if coulomb && v.f.kind[j] == Kind::Wall {
             walls.add(
                 &(t * grad * v.f.mass[j]),
