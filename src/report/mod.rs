@@ -6,6 +6,7 @@ pub mod impact;
 pub mod page;
 pub mod plan;
 pub mod plot;
+pub mod queue;
 pub mod render;
 pub mod runs;
 pub mod snapshots;
@@ -63,7 +64,8 @@ pub fn check_specs(specs: &[RunSpec]) -> Result<(), String> {
     Ok(())
 }
 
-/// Makes (or reads back) every run.
+/// Makes (or reads back) every run; the runs to make go side by side, one per thread of the
+/// pool (`queue`).
 pub fn ensure_all(
     root: &Path,
     specs: &[RunSpec],
@@ -71,31 +73,49 @@ pub fn ensure_all(
     render_only: bool,
     interrupt: Option<Arc<AtomicBool>>,
 ) -> Result<Vec<SavedRun>, String> {
-    let mut done: Vec<SavedRun> = Vec::new();
+    let same = |a: &RunSpec, b: &RunSpec| a.scenario == b.scenario && a.sets == b.sets;
+    // For each spec: a saved run, or the index of the run to make among `to_make`.
+    let mut found: Vec<Result<SavedRun, usize>> = Vec::with_capacity(specs.len());
+    let mut to_make: Vec<RunSpec> = Vec::new();
     for (k, spec) in specs.iter().enumerate() {
-        if let Some(r) = done
-            .iter()
-            .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
-        {
-            done.push(SavedRun {
-                spec: spec.clone(),
-                ..r.clone()
-            });
+        if let Some(first) = specs[..k].iter().position(|s| same(s, spec)) {
+            // The same run under another tag: whatever the first one gets.
+            let again = match &found[first] {
+                Ok(r) => Ok(r.clone()),
+                Err(m) => Err(*m),
+            };
+            found.push(again);
             continue;
         }
         if render_only || !rerun {
             if let Some(r) = runs::saved(root, spec) {
-                done.push(r);
-                continue;
-            }
-            if render_only {
+                found.push(Ok(r));
                 continue;
             }
         }
-        crate::note!("report: run {}/{}", k + 1, specs.len());
-        done.push(runs::ensure_with(root, spec, rerun, interrupt.clone())?);
+        found.push(Err(to_make.len()));
+        to_make.push(spec.clone());
     }
-    Ok(done)
+    let made = if render_only {
+        Vec::new()
+    } else {
+        let workers = rayon::current_num_threads();
+        queue::make_all(root, &to_make, rerun, interrupt, workers, "report")?
+    };
+    Ok(specs
+        .iter()
+        .zip(found)
+        .filter_map(|(spec, f)| {
+            let run = match f {
+                Ok(r) => r,
+                Err(m) => made.get(m)?.clone(),
+            };
+            Some(SavedRun {
+                spec: spec.clone(),
+                ..run
+            })
+        })
+        .collect())
 }
 
 /// The whole report; returns the path of `index.md`.

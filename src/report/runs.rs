@@ -133,16 +133,17 @@ pub fn saved(root: &Path, spec: &RunSpec) -> Option<SavedRun> {
 /// The saved run of `spec`, made (or resumed) first if needed. A run that blows up is a
 /// result too (its summary says `stopped: ...`) and is kept.
 pub fn ensure(root: &Path, spec: &RunSpec, rerun: bool) -> Result<SavedRun, String> {
-    ensure_with(root, spec, rerun, None)
+    ensure_with(root, spec, rerun, None, true)
 }
 
 /// [`ensure`], stopping with a checkpoint when `interrupt` is raised (Ctrl-C); the next call
-/// resumes the run.
+/// resumes the run. `progress`: the run's progress bar (off when runs share the terminal).
 pub fn ensure_with(
     root: &Path,
     spec: &RunSpec,
     rerun: bool,
     interrupt: Option<Arc<AtomicBool>>,
+    progress: bool,
 ) -> Result<SavedRun, String> {
     let dir = run_dir(root, spec)?;
     if rerun {
@@ -163,7 +164,7 @@ pub fn ensure_with(
     );
     let opts = RunOptions {
         out: Some(dir.clone()),
-        progress: true,
+        progress,
         resume,
         interrupt,
         ..Default::default()

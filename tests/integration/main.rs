@@ -14,6 +14,7 @@ mod lattice;
 mod neighbors;
 mod plane;
 mod plots;
+mod report_queue;
 mod rigid;
 mod robustness;
 mod scenarios;
