@@ -27,6 +27,8 @@ pub struct DamBreak {
     height: Real,
     g: Real,
     dx: Real,
+    /// Layers across a periodic z ([`geometry::plane_layers`]).
+    layers: u32,
     material: u16,
 }
 
@@ -83,13 +85,14 @@ impl DamBreak {
             height: block.max.y - block.min.y,
             g: scene.gravity.norm(),
             dx: scene.dx,
+            layers: geometry::plane_layers(scene, block),
             material: block.material,
         }
     }
 
     fn front_and_residual(&self, s: &Solver) -> (Real, Real) {
         let p = &s.scene.particles;
-        let front = geometry::front(p, self.material, self.back, self.dx);
+        let front = geometry::front(p, self.material, self.back, self.dx, self.layers);
         let residual = (0..p.len())
             .filter(|&i| {
                 p.kind[i] == Kind::Medium

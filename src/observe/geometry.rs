@@ -2,16 +2,19 @@
 
 use crate::math::Real;
 use crate::particles::{Kind, Particles};
+use crate::scenario::build::BlockInfo;
+use crate::scenario::Scene;
 
 /// Most bins a profile along x keeps (a particle farther out is ignored rather than allocated for).
 const MAX_BINS: usize = 1 << 20;
 
 /// Front of the medium particles of `material` along +x from `back`, robustly: particles are
 /// binned along x in bins of width `dx` starting at `back`; the front is the largest x (plus
-/// `dx/2`, the particle's own extent) in the run of bins that each hold at least 2 particles.
+/// `dx/2`, the particle's own extent) in the run of bins that each hold at least 2 particles
+/// per layer of `layers` (the layers a plane flow is repeated over, [`plane_layers`]).
 /// Particles beyond the first bin with fewer are spray and do not count. Returned relative to
 /// `back` (m).
-pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
+pub fn front(p: &Particles, material: u16, back: Real, dx: Real, layers: u32) -> Real {
     let mut bins: Vec<(u32, Real)> = Vec::new();
     for i in 0..p.len() {
         if p.kind[i] != Kind::Medium || p.material[i] != material {
@@ -30,12 +33,23 @@ pub fn front(p: &Particles, material: u16, back: Real, dx: Real) -> Real {
     }
     let mut front = 0.0;
     for &(count, xmax) in &bins {
-        if count < 2 {
+        if count < 2 * layers {
             break;
         }
         front = xmax + 0.5 * dx;
     }
     front
+}
+
+/// The particle layers of `block` across a periodic z: a slab repeats a plane flow over them,
+/// so that a front one particle thick holds that many particles per bin of [`front`] where the
+/// plane scene holds one. 1 for a plane scene and for a 3D one that is not periodic along z.
+pub fn plane_layers(scene: &Scene, block: &BlockInfo) -> u32 {
+    if scene.dimension == 3 && scene.domain.periodic[2] {
+        ((block.max.z - block.min.z) / scene.dx).round().max(1.0) as u32
+    } else {
+        1
+    }
 }
 
 /// Toe of the part of the deposit at least two particle layers thick: particles are binned

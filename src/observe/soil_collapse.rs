@@ -21,6 +21,8 @@ pub struct SoilCollapse {
     floor: Real,
     face: Real,
     dx: Real,
+    /// Layers across a periodic z ([`geometry::plane_layers`]).
+    layers: u32,
     material: u16,
     /// Compare with the Bui et al. (2008) surface and run-out.
     bui2008: bool,
@@ -36,6 +38,7 @@ impl SoilCollapse {
             floor: block.min.y,
             face: block.max.x,
             dx: scene.dx,
+            layers: geometry::plane_layers(scene, block),
             material: block.material,
             bui2008,
         }
@@ -48,7 +51,13 @@ impl Observer for SoilCollapse {
     }
 
     fn record(&self, s: &Solver) -> Vec<f64> {
-        let f = geometry::front(&s.scene.particles, self.material, self.back, self.dx);
+        let f = geometry::front(
+            &s.scene.particles,
+            self.material,
+            self.back,
+            self.dx,
+            self.layers,
+        );
         vec![f, f - (self.face - self.back)]
     }
 

@@ -103,40 +103,42 @@ fn with_no_friction_and_a_large_cohesion_the_soil_stays_elastic() {
     assert!(dp.yield_function(&sig) < 0.0);
 }
 
-/// The two-layer toe of a deposit ends where it thins to one layer of particles; the front
-/// counts the sliding single layer too.
+/// The two-layer toe of a deposit ends where it thins to one layer of particles. The front
+/// leaves out bins of fewer than 2 particles per layer across z, so that a plane deposit and
+/// the same deposit repeated over the layers of a slab have the same front.
 #[test]
-fn the_two_layer_toe_leaves_out_a_single_sliding_layer() {
+fn the_front_of_a_plane_deposit_and_of_its_slab_are_the_same() {
     use sphpms::math::Vec3;
     use sphpms::observe::geometry::{front, thick_toe};
     use sphpms::particles::{Kind, Particles};
     let dx = 0.01;
-    let mut p = Particles::default();
-    let mut put = |x: f64, y: f64| {
-        p.push(
-            Kind::Medium,
-            0,
-            u32::MAX,
-            Vec3::new(x, y, 0.0),
-            1.0,
-            1.0,
-            0.0,
-        )
-    };
-    for i in 0..50 {
-        let x = (i as f64 + 0.5) * dx;
-        // Three layers up to x = 0.3 m, then one layer to 0.5 m.
-        let layers = if x < 0.3 { 3 } else { 1 };
-        for j in 0..layers {
-            for _ in 0..2 {
-                put(x, (j as f64 + 0.5) * dx);
+    // Three layers up to x = 0.3 m, then one layer to 0.5 m, repeated over `layers` along z.
+    let deposit = |layers: usize| {
+        let mut p = Particles::default();
+        for i in 0..50 {
+            let x = (i as f64 + 0.5) * dx;
+            let rows = if x < 0.3 { 3 } else { 1 };
+            for j in 0..rows {
+                for k in 0..layers {
+                    let at = Vec3::new(x, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx);
+                    p.push(Kind::Medium, 0, u32::MAX, at, 1.0, 1.0, 0.0);
+                }
             }
         }
+        p
+    };
+    let (plane, slab) = (deposit(1), deposit(4));
+    for p in [&plane, &slab] {
+        let toe = thick_toe(p, 0, 0.0, 0.0, dx);
+        assert!((toe - 0.3).abs() < 1e-9, "toe {toe}");
     }
-    let toe = thick_toe(&p, 0, 0.0, 0.0, dx);
-    assert!((toe - 0.3).abs() < 1e-9, "toe {toe}");
-    let f = front(&p, 0, 0.0, dx);
-    assert!((f - 0.5).abs() < 1e-9, "front {f}");
+    let f_plane = front(&plane, 0, 0.0, dx, 1);
+    let f_slab = front(&slab, 0, 0.0, dx, 4);
+    assert!((f_plane - 0.3).abs() < 1e-9, "plane front {f_plane}");
+    assert_eq!(f_plane, f_slab);
+    // Counted as a plane, the slab's single layer (4 particles a bin) would be the front.
+    let f_slab_as_plane = front(&slab, 0, 0.0, dx, 1);
+    assert!((f_slab_as_plane - 0.5).abs() < 1e-9, "{f_slab_as_plane}");
 }
 
 mod coulomb_wall {
