@@ -13,6 +13,9 @@ pub enum Kind {
     Wall = 1,
     /// A particle of a rigid body.
     Body = 2,
+    /// A medium particle that left the domain under `numerics.lost_particles = "exclude"`:
+    /// parked where it left, at rest, in no neighbour list and in no pass.
+    Lost = 3,
 }
 
 /// One particle's attributes, while it is moved by [`Particles::reorder`].

@@ -109,6 +109,7 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
     let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
         .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     solver.relaxation_time = sc.numerics.relaxation_time;
+    solver.lost_particles = sc.numerics.lost_particles;
     let out = opts.out.as_deref();
     let params_hash = version::parameters_hash(&loaded.resolved);
     let checkpoint = match (out, opts.resume) {
@@ -185,11 +186,16 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
     let mut last_checkpoint = Instant::now();
     let eps = 1e-9 * n.end_time;
     let mut outcome = Ok(());
+    let mut excluded_told = solver.excluded.len();
     while solver.time < n.end_time - eps {
         let dt_max = (plan.next_output.min(n.end_time) - solver.time).max(eps);
         if let Err(b) = solver.step(dt_max) {
             outcome = Err(b);
             break;
+        }
+        if solver.excluded.len() > excluded_told {
+            tell_excluded(&bar, &solver.excluded[excluded_told..], excluded_told);
+            excluded_told = solver.excluded.len();
         }
         if solver.time >= plan.next_output - eps || solver.time >= n.end_time - eps {
             record(&mut series, &solver, &observers).map_err(io)?;
@@ -250,6 +256,14 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
     metrics.insert(
         "particles_medium".into(),
         Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"),
+    );
+    metrics.insert(
+        "particles_lost".into(),
+        Metric::new(
+            count(&solver, Kind::Lost) as f64,
+            "-",
+            "medium particles excluded when they left the domain (numerics.lost_particles = \"exclude\")",
+        ),
     );
     metrics.insert(
         "medium_left_out".into(),
@@ -348,6 +362,26 @@ fn energy_metrics(series: &TimeSeries, solver: &Solver) -> BTreeMap<String, Metr
         ),
     );
     m
+}
+
+/// The first few particles excluded for leaving the domain, one line each (the summary's
+/// `particles_lost` counts them all).
+fn tell_excluded(bar: &indicatif::ProgressBar, new: &[crate::solver::Excluded], before: usize) {
+    const TOLD: usize = 5;
+    for (k, e) in new.iter().enumerate().take(TOLD.saturating_sub(before)) {
+        bar.suspend(|| {
+            crate::note!(
+                "t = {:.4} s: particle {} left the domain at ({:.3}, {:.3}, {:.3}) m at {:.2} m/s and is excluded{}",
+                e.time,
+                e.id,
+                e.pos[0],
+                e.pos[1],
+                e.pos[2],
+                e.speed,
+                if before + k + 1 == TOLD { " (further ones: `particles_lost` in summary.json)" } else { "" }
+            )
+        });
+    }
 }
 
 fn count(s: &Solver, kind: Kind) -> usize {

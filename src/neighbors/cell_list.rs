@@ -48,6 +48,17 @@ impl Domain {
         (0..3).all(|a| self.periodic[a] || (p[a] >= self.min[a] && p[a] <= self.max[a]))
     }
 
+    /// The point of the box nearest to `p` along the axes that are not periodic.
+    pub fn clamp(&self, p: &Vec3) -> Vec3 {
+        Vec3::from_fn(|a, _| {
+            if self.periodic[a] {
+                p[a]
+            } else {
+                p[a].clamp(self.min[a], self.max[a])
+            }
+        })
+    }
+
     /// Minimum-image separation along the periodic axes.
     #[inline]
     pub fn separation(&self, a: &Vec3, b: &Vec3) -> Vec3 {

@@ -113,9 +113,11 @@ impl VerletLists {
                 inner.clear();
                 outer.clear();
                 skin.clear();
-                if !wall || cells.any_in_stencil(i, medium_before) {
+                // An excluded particle has no neighbours and is no one's.
+                let lost = kind[i] == Kind::Lost;
+                if !lost && (!wall || cells.any_in_stencil(i, medium_before)) {
                     cells.for_each_candidate(i, pos, |j, r2, code| {
-                        if wall && kind[j] == Kind::Wall {
+                        if (wall && kind[j] == Kind::Wall) || kind[j] == Kind::Lost {
                             return;
                         }
                         // The neighbour's index, and the code of its image shift in the top bits.

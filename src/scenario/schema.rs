@@ -77,6 +77,19 @@ pub struct Numerics {
     /// Write a checkpoint every this many minutes of wall time (min); 0: never by time.
     #[serde(default = "default_checkpoint_minutes")]
     pub checkpoint_minutes: f64,
+    /// A medium particle that leaves the domain: "stop" the run as blown up (default), or
+    /// "exclude" it (parked at rest where it left, counted in `particles_lost`).
+    #[serde(default)]
+    pub lost_particles: LostParticles,
+}
+
+/// What a medium particle leaving the domain does to the run.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum LostParticles {
+    #[default]
+    Stop,
+    Exclude,
 }
 
 fn default_checkpoint_minutes() -> f64 {

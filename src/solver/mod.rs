@@ -17,8 +17,9 @@
 //!    the Drucker-Prager stress rate); `ρ += Dρ/Dt dt`, `σ += dσ/dt dt` returned to the yield
 //!    surface; pressure;
 //! 7. the other rigid bodies: the rigid motion of their PMS variant (`rigid`), seed eqs. 9-12;
-//! 8. blow-up checks (NaN, runaway speed, a particle out of the domain; and, before the step,
-//!    a CFL step below [`DT_FLOOR`] of the run's first step).
+//! 8. medium particles that left the domain are excluded if the scene says so
+//!    (`numerics.lost_particles`); blow-up checks (NaN, runaway speed, a particle out of the
+//!    domain; and, before the step, a CFL step below [`DT_FLOOR`] of the run's first step).
 //!
 //! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
 //! from neighbours and write only their own particle, so the result is bit-for-bit the same on
@@ -36,8 +37,9 @@ use crate::particles::Kind;
 use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
 use crate::physics::pair_passes::PairPasses;
 use crate::scenario::build::{SoilModel, WaterModel};
+use crate::scenario::schema::LostParticles;
 use crate::scenario::Scene;
-use parallel::{par_for, par_max};
+use parallel::{par_for, par_max, par_min};
 use passes::WallState;
 pub use timestep::BlowUp;
 
@@ -89,6 +91,18 @@ pub enum Medium {
     Soil(SoilModel),
 }
 
+/// A medium particle excluded when it left the domain (`numerics.lost_particles = "exclude"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Excluded {
+    pub id: u32,
+    /// End of the step it left in (s).
+    pub time: Real,
+    /// Where it was found outside the domain (m).
+    pub pos: [Real; 3],
+    /// Its speed then (m/s).
+    pub speed: Real,
+}
+
 /// What of a solver changes from step to step, besides the particles and the bodies (the
 /// scratch arrays are recomputed by every step before they are read).
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -130,6 +144,11 @@ pub struct Solver {
     /// Dynamic relaxation: until this time (s) velocities are damped, `v ← v exp(-20 dt / T)`,
     /// to remove a start-up transient before anything is measured. 0: off.
     pub relaxation_time: Real,
+    /// A medium particle leaving the domain: a blow-up, or excluded (`Kind::Lost`).
+    pub lost_particles: LostParticles,
+    /// The particles excluded by this solver's steps, in the order they left (not kept in
+    /// checkpoints: their kind is).
+    pub excluded: Vec<Excluded>,
     /// Largest medium acceleration of the last force pass (m/s²).
     amax: Real,
     /// Accelerations of the last force pass (m/s²), in the current particle order.
@@ -223,6 +242,8 @@ impl Solver {
             max_speed: max_speed.unwrap_or(signal),
             last_dt: 0.0,
             relaxation_time: 0.0,
+            lost_particles: LostParticles::Stop,
+            excluded: Vec::new(),
             amax: scene.gravity.norm(),
             acc: vec![Vec3::zeros(); n],
             pairs: vec![0; n],
@@ -435,7 +456,7 @@ impl Solver {
             self.medium_before.push(0);
             let mut count = 0u32;
             for &k in kind.iter() {
-                count += (k != Kind::Wall) as u32;
+                count += matches!(k, Kind::Medium | Kind::Body) as u32;
                 self.medium_before.push(count);
             }
         }
@@ -500,6 +521,9 @@ impl Solver {
         self.time += dt;
         self.steps += 1;
         // Stage 8.
+        if self.lost_particles == LostParticles::Exclude {
+            self.exclude_leaving();
+        }
         timestep::check(
             &self.scene.particles,
             &self.scene.domain,
@@ -510,13 +534,48 @@ impl Solver {
         .map(|_| dt)
     }
 
+    /// Stage 8 under `lost_particles = "exclude"`: every medium particle outside the domain
+    /// (with finite fields: a NaN is still a blow-up) becomes `Kind::Lost`, parked at rest at
+    /// the nearest point of the domain, and the lists are rebuilt without it. As in
+    /// DualSPHysics's excluded particles, the run goes on without it.
+    fn exclude_leaving(&mut self) {
+        let p = &self.scene.particles;
+        let domain = &self.scene.domain;
+        let leaving = |i: usize| {
+            p.kind[i] == Kind::Medium
+                && p.pos[i]
+                    .iter()
+                    .chain(p.vel[i].iter())
+                    .all(|c| c.is_finite())
+                && !domain.contains(&p.pos[i])
+        };
+        if par_min(p.len(), |i| if leaving(i) { 0 } else { 1 }) == 1 {
+            return;
+        }
+        let mut gone: Vec<usize> = (0..p.len()).filter(|&i| leaving(i)).collect();
+        gone.sort_by_key(|&i| p.id[i]);
+        let p = &mut self.scene.particles;
+        for i in gone {
+            self.excluded.push(Excluded {
+                id: p.id[i],
+                time: self.time,
+                pos: p.pos[i].into(),
+                speed: p.vel[i].norm(),
+            });
+            p.kind[i] = Kind::Lost;
+            p.vel[i] = Vec3::zeros();
+            p.pos[i] = domain.clamp(&p.pos[i]);
+        }
+        self.resort(false);
+    }
+
     /// Signal speed `c + |v|` of particle `i` for the CFL step (m/s; 0 for a wall). A body
     /// particle's sound speed comes from its own equation of state, as the force pass's does.
     #[inline]
     fn signal_speed(&self, i: usize) -> Real {
         let p = &self.scene.particles;
         match (p.kind[i], self.medium) {
-            (Kind::Wall, _) => 0.0,
+            (Kind::Wall | Kind::Lost, _) => 0.0,
             (Kind::Body, Medium::Water(_)) => {
                 self.body_eos[p.body[i] as usize].sound_speed(p.rho[i]) + p.vel[i].norm()
             }

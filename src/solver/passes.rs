@@ -192,7 +192,7 @@ impl Solver {
                 let (pass, cells, records) = (self.water_pass(w), &self.lists, &self.continuity_in);
                 let passes = self.passes;
                 par_map(&mut drho, |i| {
-                    if kind[i] == Kind::Wall {
+                    if matches!(kind[i], Kind::Wall | Kind::Lost) {
                         0.0
                     } else {
                         passes.continuity(&pass, records, cells, i)
@@ -227,7 +227,7 @@ impl Solver {
                 let (pass, records) = (self.soil_pass(s), &self.soil_continuity_in);
                 let passes = self.passes;
                 par_zip3(&mut drho, &mut stress, &mut pressure, |i, d, sigma, pr| {
-                    if fields.kind[i] != Kind::Wall {
+                    if matches!(fields.kind[i], Kind::Medium | Kind::Body) {
                         let (rate, l) = if fast {
                             passes.soil_continuity(&pass, records, cells, i)
                         } else {
@@ -257,7 +257,7 @@ impl Solver {
             Medium::Soil(_) => None,
         };
         par_zip2(&mut p.rho, &mut p.pressure, |i, rho, pr| {
-            if kind[i] == Kind::Wall {
+            if matches!(kind[i], Kind::Wall | Kind::Lost) {
                 return;
             }
             *rho += drho[i] * dt;
@@ -283,7 +283,7 @@ impl Solver {
         let p = &mut self.scene.particles;
         let (kind, acc) = (&p.kind, &self.acc);
         par_zip2(&mut p.vel, &mut p.pos, |i, v, x| {
-            if kind[i] != Kind::Wall {
+            if matches!(kind[i], Kind::Medium | Kind::Body) {
                 *v = (*v + acc[i] * dt) * damping;
                 *x += *v * dt;
             }

@@ -37,7 +37,7 @@ pub fn check(
     time: Real,
 ) -> Result<(), BlowUp> {
     let failure = |i: usize| -> Option<String> {
-        if p.kind[i] == Kind::Wall {
+        if matches!(p.kind[i], Kind::Wall | Kind::Lost) {
             return None;
         }
         let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);

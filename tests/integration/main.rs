@@ -11,6 +11,7 @@ mod fuzz_input;
 mod gradient_correction;
 mod kernel;
 mod lattice;
+mod lost_particles;
 mod neighbors;
 mod plane;
 mod plots;
