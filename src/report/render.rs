@@ -23,6 +23,18 @@ fn what(r: &SavedRun) -> String {
     s
 }
 
+/// The threads the runs' wall times were measured on, for a caption: "1 thread" or "1-2
+/// threads" (the report makes its runs side by side on one thread each, `queue`).
+fn threads_used<'a>(runs: impl IntoIterator<Item = &'a SavedRun>) -> String {
+    let t: Vec<usize> = runs.into_iter().map(|r| r.summary.timing.threads).collect();
+    match (t.iter().min(), t.iter().max()) {
+        (Some(1), Some(1)) => "1 thread".to_string(),
+        (Some(a), Some(b)) if a == b => format!("{a} threads"),
+        (Some(a), Some(b)) => format!("{a}-{b} threads"),
+        _ => "no runs".to_string(),
+    }
+}
+
 /// A caption: the text, the code version, the command that remakes the figure and (for a
 /// few runs) the commands of its runs.
 pub(super) fn caption(runs: &[&SavedRun], text: &str) -> String {
@@ -380,7 +392,7 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
         Item::figure(
             &format!("Error against run time — {}", st.scenario),
             &stem,
-            &caption(&used, &format!("{} of `{}` against the wall time of the run (2 threads; the report's runs may share the machine with other work, so times are indicative) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
+            &caption(&used, &format!("{} of `{}` against the wall time of the run ({}; the report makes its runs side by side, so a run shares the machine with another and times are indicative) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, threads_used(used.iter().copied()), stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
         ),
         Item::table(&format!("Convergence — {}", st.scenario), &table),
         Item::table(
@@ -545,7 +557,7 @@ pub fn performance(out: &Path, studies: &[Study], runs: &[SavedRun]) -> Result<V
         1,
     )?;
     Ok(vec![
-        Item::figure("Performance — run time against particle count", &stem, &caption(&[], "Wall time per step (2 threads) against the number of particles for the resolution series of each validation scenario (first method of each). Linear cost is a line of slope 1. Data: `performance.csv`; the speed of a step on larger scenes is measured by `cargo run --release -- bench`.")),
+        Item::figure("Performance — run time against particle count", &stem, &caption(&[], &format!("Wall time per step ({}, runs side by side) against the number of particles for the resolution series of each validation scenario (first method of each). Linear cost is a line of slope 1. Data: `performance.csv`; the speed of a step on larger scenes is measured by `cargo run --release -- bench`.", threads_used(runs)))),
         Item::table("Speed of every run of the report", &table),
     ])
 }
