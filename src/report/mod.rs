@@ -65,13 +65,14 @@ pub fn check_specs(specs: &[RunSpec]) -> Result<(), String> {
 }
 
 /// Makes (or reads back) every run; the runs to make go side by side, one per thread of the
-/// pool (`queue`).
+/// pool (`queue`), with progress lines that start with `label`.
 pub fn ensure_all(
     root: &Path,
     specs: &[RunSpec],
     rerun: bool,
     render_only: bool,
     interrupt: Option<Arc<AtomicBool>>,
+    label: &str,
 ) -> Result<Vec<SavedRun>, String> {
     let same = |a: &RunSpec, b: &RunSpec| a.scenario == b.scenario && a.sets == b.sets;
     // For each spec: a saved run, or the index of the run to make among `to_make`.
@@ -100,7 +101,7 @@ pub fn ensure_all(
         Vec::new()
     } else {
         let workers = rayon::current_num_threads();
-        queue::make_all(root, &to_make, rerun, interrupt, workers, "report")?
+        queue::make_all(root, &to_make, rerun, interrupt, workers, label)?
     };
     Ok(specs
         .iter()
@@ -133,6 +134,7 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
         opts.rerun,
         opts.render_only,
         opts.interrupt.clone(),
+        "report",
     )?;
     let pick = |list: &[RunSpec]| -> Vec<SavedRun> {
         list.iter()
@@ -215,7 +217,14 @@ pub fn stability_only(
     let cases = plan::stability();
     let specs: Vec<RunSpec> = cases.iter().map(|c| c.spec.clone()).collect();
     check_specs(&specs)?;
-    let runs = ensure_all(&out.join("runs"), &specs, rerun, false, interrupt)?;
+    let runs = ensure_all(
+        &out.join("runs"),
+        &specs,
+        rerun,
+        false,
+        interrupt,
+        "stability",
+    )?;
     let figures = out.join("figures");
     crate::io::ensure_writable(&figures, 0)?;
     let items = render::stability(&figures, &cases, &runs)?;

@@ -9,7 +9,6 @@ pub mod render;
 
 use crate::report::runs::{self, RunSpec, SavedRun};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// One parameter study.
 #[derive(Clone, Debug)]
@@ -242,30 +241,16 @@ pub fn run(sweep: &Sweep, out: &Path, render_only: bool) -> Result<PathBuf, Stri
     sweep.check()?;
     let root = out.join("runs");
     let specs = sweep.specs();
-    let (n, start) = (specs.len(), Instant::now());
-    let mut runs: Vec<Option<SavedRun>> = Vec::with_capacity(n);
-    let mut made = 0usize;
-    for (k, spec) in specs.iter().enumerate() {
-        if render_only {
-            runs.push(runs::saved(&root, spec));
-            continue;
-        }
-        let left = match made {
-            0 => String::new(),
-            m => {
-                let per = start.elapsed().as_secs_f64() / m as f64;
-                format!(", about {:.0} min left", per * (n - k) as f64 / 60.0)
-            }
-        };
-        crate::note!(
-            "sweep {}: {k} of {n} done, 1 running, {} left{left}",
-            sweep.name,
-            n - k - 1
-        );
-        let r = runs::ensure(&root, spec, false)?;
-        made += usize::from(r.fresh);
-        runs.push(Some(r));
-    }
+    // Made side by side, one per thread, as the report's runs (`report::queue`).
+    let runs: Vec<Option<SavedRun>> = if render_only {
+        specs.iter().map(|spec| runs::saved(&root, spec)).collect()
+    } else {
+        let label = format!("sweep {}", sweep.name);
+        crate::report::ensure_all(&root, &specs, false, false, None, &label)?
+            .into_iter()
+            .map(Some)
+            .collect()
+    };
     let dir = out.join("sweeps").join(&sweep.name);
     render::write(sweep, &runs, out, &dir)?;
     Ok(dir)
