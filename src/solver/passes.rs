@@ -384,14 +384,25 @@ impl Solver {
             Medium::Soil(s) => {
                 if s.gradient_correction {
                     // From every particle's own volume, before the interface bodies' state is
-                    // swapped in; walls too have a matrix, though only their neighbours use it.
+                    // swapped in. A wall's matrix is never read (its pairs take the moving
+                    // particle's), so walls keep the identity.
                     let mut corr = std::mem::take(&mut self.correction);
                     corr.resize(acc.len(), Mat3::identity());
                     let p = &self.scene.particles;
-                    let (kernel, cells, pos, mass, rho) =
-                        (&self.scene.kernel, &self.lists, &p.pos, &p.mass, &p.rho);
+                    let (kernel, cells, pos, mass, rho, kind) = (
+                        &self.scene.kernel,
+                        &self.lists,
+                        &p.pos,
+                        &p.mass,
+                        &p.rho,
+                        &p.kind,
+                    );
                     par_map(&mut corr, |i| {
-                        correction_matrix(kernel, pos, |j| mass[j] / rho[j], cells, i)
+                        if kind[i] == Kind::Wall {
+                            Mat3::identity()
+                        } else {
+                            correction_matrix(kernel, pos, |j| mass[j] / rho[j], cells, i)
+                        }
                     });
                     self.correction = corr;
                 }

@@ -7,14 +7,10 @@ use sphpms::particles::Kind;
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
-/// Mean vertical acceleration over g of the particles away from the floor and the free surface,
-/// after the first force pass.
-fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
-    let dx = 0.02;
-    let mut sets = periodic_column(dx);
-    sets.push(format!("materials.0.gradient_correction={correction}"));
-    sets.push(format!("blocks.0.lattice={lattice}"));
-    let loaded = scenario::load(&scenario_path("hydrostatic-column-slab"), &sets).unwrap();
+/// Mean vertical acceleration over g, after the first force pass of the scenario `name` with
+/// `sets`, of the medium particles with `y_lo < y < y_hi` (m).
+fn first_step_acceleration(name: &str, sets: &[String], y_lo: f64, y_hi: f64) -> f64 {
+    let loaded = scenario::load(&scenario_path(name), sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
     let mut s = Solver::new(scene, 0.2, None).unwrap();
     s.step(1e-9).unwrap();
@@ -22,13 +18,22 @@ fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
     let (mut sum, mut n) = (0.0, 0);
     for i in 0..p.len() {
         let y = p.pos[i].y;
-        if p.kind[i] == Kind::Medium && y > 3.0 * dx && y < 0.3 - 3.0 * dx {
+        if p.kind[i] == Kind::Medium && y > y_lo && y < y_hi {
             sum += s.acc[i].y / 9.81;
             n += 1;
         }
     }
     assert!(n > 100);
     sum / n as f64
+}
+
+/// The same for the periodic water column, away from the floor and the free surface.
+fn interior_acceleration(correction: &str, lattice: &str) -> f64 {
+    let dx = 0.02;
+    let mut sets = periodic_column(dx);
+    sets.push(format!("materials.0.gradient_correction={correction}"));
+    sets.push(format!("blocks.0.lattice={lattice}"));
+    first_step_acceleration("hydrostatic-column-slab", &sets, 3.0 * dx, 0.3 - 3.0 * dx)
 }
 
 #[test]
@@ -58,28 +63,16 @@ fn fcc_column_is_pushed_up_by_its_gradient_bias() {
     assert!(fcc > 0.008 && fcc < 0.02, "fcc a_y/g = {fcc}");
 }
 
-/// Mean vertical acceleration over g of the soil column's particles after the first force pass
-/// (the plane column of `soil-column`, started geostatic), over the particles whose neighbours
-/// all have a full support: none within two supports of the free surface, where the
-/// correction fades out.
+/// The same for the plane column of `soil-column` (started geostatic, Δd 2.5 cm, surface at
+/// 1 m), over the particles whose neighbours all have a full support: none within two supports
+/// of the free surface, where the correction fades out.
 fn soil_interior_acceleration(correction: &str) -> f64 {
-    let sets = [format!("materials.0.gradient_correction={correction}")];
-    let loaded = scenario::load(&scenario_path("soil-column"), &sets).unwrap();
-    let dx = loaded.scenario.numerics.spacing;
-    let scene = Scene::build(&loaded.scenario).unwrap();
-    let mut s = Solver::new(scene, 0.2, None).unwrap();
-    s.step(1e-9).unwrap();
-    let p = &s.scene.particles;
-    let (mut sum, mut n) = (0.0, 0);
-    for i in 0..p.len() {
-        let y = p.pos[i].y;
-        if p.kind[i] == Kind::Medium && y > 3.0 * dx && y < 1.0 - 5.5 * dx {
-            sum += s.acc[i].y / 9.81;
-            n += 1;
-        }
-    }
-    assert!(n > 100);
-    sum / n as f64
+    let dx = 0.025;
+    let sets = [
+        format!("materials.0.gradient_correction={correction}"),
+        format!("numerics.spacing={dx}"),
+    ];
+    first_step_acceleration("soil-column", &sets, 3.0 * dx, 1.0 - 5.5 * dx)
 }
 
 /// A geostatic soil column is held in discrete equilibrium by the corrected gradient; the plain
