@@ -33,11 +33,15 @@ pub const MAX_PARTICLES: usize = 1 << SHIFT_BITS;
 pub const SHIFT_BITS: u32 = 27;
 pub const INDEX_MASK: u32 = (1 << SHIFT_BITS) - 1;
 
-/// Particles per block of lists. Blocks are built in parallel, each into its own buffers,
-/// so a build scans the cells once and copies nothing.
-const BLOCK: usize = 1024;
+/// Particles per block of lists, as a power of two: from 2^6 to 2^10, and at least 32 blocks
+/// where the particles allow. Blocks are built in parallel, each into its own buffers, so a
+/// build scans the cells once and copies nothing; the lists are the same whatever the blocks.
+/// (A 3k scene in blocks of 1024 had three blocks: one of two threads built two of them.)
+fn block_bits(n: usize) -> u32 {
+    (n / 32).max(1).ilog2().clamp(6, 10)
+}
 
-/// The lists of a block of `BLOCK` consecutive sorted particles.
+/// The lists of a block of consecutive sorted particles.
 #[derive(Clone, Debug, Default)]
 struct Block {
     /// `neighbours[start[k]..start[k + 1]]` is the list of the block's `k`-th particle.
@@ -58,6 +62,8 @@ pub struct VerletLists {
     shifts: [Vec3; 27],
     radius: Real,
     skin: Real,
+    /// Particles per block: `1 << block_bits`.
+    block_bits: u32,
     blocks: Vec<Block>,
     /// Positions at the last build (m), in the particles' order.
     origin: Vec<Vec3>,
@@ -73,6 +79,7 @@ impl VerletLists {
             shifts: image_shifts(domain),
             radius: cells.radius(),
             skin: cells.skin(),
+            block_bits: 10,
             blocks: Vec::new(),
             origin: Vec::new(),
         }
@@ -94,7 +101,9 @@ impl VerletLists {
         );
         self.origin.clear();
         self.origin.extend_from_slice(pos);
-        self.blocks.resize(n.div_ceil(BLOCK), Block::default());
+        self.block_bits = block_bits(n);
+        let block_len = 1 << self.block_bits;
+        self.blocks.resize(n.div_ceil(block_len), Block::default());
         // Squared bounds of the groups: half the support, the support.
         let (half2, radius2) = (0.25 * self.radius * self.radius, self.radius * self.radius);
         par_each(&mut self.blocks, |b, block| {
@@ -108,7 +117,7 @@ impl VerletLists {
             start.clear();
             neighbours.clear();
             start.push(0);
-            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+            for i in b * block_len..((b + 1) * block_len).min(n) {
                 let wall = kind[i] == Kind::Wall;
                 inner.clear();
                 outer.clear();
@@ -163,8 +172,8 @@ impl VerletLists {
     /// The raw entries of `i`'s list (index in the low bits, image code in the top ones).
     #[inline(always)]
     pub fn list(&self, i: usize) -> &[u32] {
-        let block = &self.blocks[i / BLOCK];
-        let k = i % BLOCK;
+        let block = &self.blocks[i >> self.block_bits];
+        let k = i & ((1 << self.block_bits) - 1);
         &block.neighbours[block.start[k] as usize..block.start[k + 1] as usize]
     }
 }
