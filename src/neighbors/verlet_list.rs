@@ -36,7 +36,8 @@ pub const INDEX_MASK: u32 = (1 << SHIFT_BITS) - 1;
 /// Particles per block of lists, as a power of two: from 2^6 to 2^10, and at least 32 blocks
 /// where the particles allow. Blocks are built in parallel, each into its own buffers, so a
 /// build scans the cells once and copies nothing; the lists are the same whatever the blocks.
-/// (A 3k scene in blocks of 1024 had three blocks: one of two threads built two of them.)
+/// Small blocks for a small scene, so that its build splits evenly over the threads (in blocks
+/// of 1024, a 3k scene would have three, and one of two threads would build two).
 fn block_bits(n: usize) -> u32 {
     (n / 32).max(1).ilog2().clamp(6, 10)
 }
