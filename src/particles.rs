@@ -14,8 +14,18 @@ pub enum Kind {
     /// A particle of a rigid body.
     Body = 2,
     /// A medium particle that left the domain under `numerics.lost_particles = "exclude"`:
-    /// parked where it left, at rest, in no neighbour list and in no pass.
+    /// parked where it left, at rest, in no neighbour list, and neither moved nor updated by
+    /// any stage.
     Lost = 3,
+}
+
+impl Kind {
+    /// Whether the step moves the particle and updates its density (and stress): medium and
+    /// body particles, not walls or excluded particles.
+    #[inline]
+    pub fn moves(self) -> bool {
+        matches!(self, Kind::Medium | Kind::Body)
+    }
 }
 
 /// One particle's attributes, while it is moved by [`Particles::reorder`].

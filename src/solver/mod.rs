@@ -456,7 +456,7 @@ impl Solver {
             self.medium_before.push(0);
             let mut count = 0u32;
             for &k in kind.iter() {
-                count += matches!(k, Kind::Medium | Kind::Body) as u32;
+                count += k.moves() as u32;
                 self.medium_before.push(count);
             }
         }

@@ -192,7 +192,7 @@ impl Solver {
                 let (pass, cells, records) = (self.water_pass(w), &self.lists, &self.continuity_in);
                 let passes = self.passes;
                 par_map(&mut drho, |i| {
-                    if matches!(kind[i], Kind::Wall | Kind::Lost) {
+                    if !kind[i].moves() {
                         0.0
                     } else {
                         passes.continuity(&pass, records, cells, i)
@@ -227,7 +227,7 @@ impl Solver {
                 let (pass, records) = (self.soil_pass(s), &self.soil_continuity_in);
                 let passes = self.passes;
                 par_zip3(&mut drho, &mut stress, &mut pressure, |i, d, sigma, pr| {
-                    if matches!(fields.kind[i], Kind::Medium | Kind::Body) {
+                    if fields.kind[i].moves() {
                         let (rate, l) = if fast {
                             passes.soil_continuity(&pass, records, cells, i)
                         } else {
@@ -257,7 +257,7 @@ impl Solver {
             Medium::Soil(_) => None,
         };
         par_zip2(&mut p.rho, &mut p.pressure, |i, rho, pr| {
-            if matches!(kind[i], Kind::Wall | Kind::Lost) {
+            if !kind[i].moves() {
                 return;
             }
             *rho += drho[i] * dt;
@@ -283,7 +283,7 @@ impl Solver {
         let p = &mut self.scene.particles;
         let (kind, acc) = (&p.kind, &self.acc);
         par_zip2(&mut p.vel, &mut p.pos, |i, v, x| {
-            if matches!(kind[i], Kind::Medium | Kind::Body) {
+            if kind[i].moves() {
                 *v = (*v + acc[i] * dt) * damping;
                 *x += *v * dt;
             }

@@ -2,7 +2,7 @@
 
 use crate::math::Real;
 use crate::neighbors::Domain;
-use crate::particles::{Kind, Particles};
+use crate::particles::Particles;
 
 /// CFL condition (Monaghan 1992; Morris et al. 1997):
 /// `dt = CFL · min( h / (c + |v|)_max , sqrt(h / |a|_max) )`; `signal` is `(c + |v|)_max` over the
@@ -37,7 +37,7 @@ pub fn check(
     time: Real,
 ) -> Result<(), BlowUp> {
     let failure = |i: usize| -> Option<String> {
-        if matches!(p.kind[i], Kind::Wall | Kind::Lost) {
+        if !p.kind[i].moves() {
             return None;
         }
         let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);
