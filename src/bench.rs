@@ -249,6 +249,42 @@ pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
     Solver::new(scene, cfl, None).map(|s| set_in_motion(kind, s))
 }
 
+/// The state of the bench scene `scene` (an id of [`SceneType`]) of about `size` particles
+/// after `steps` steps, as one FNV-1a hash of every particle's id, position, velocity,
+/// density, pressure and stress in id order, with the particle count and the step count:
+/// the bench's scenes compared before and after a change of structure.
+pub fn digest(scene: &str, size: usize, steps: u64) -> Result<String, String> {
+    let kind = SceneType::by_name(scene).ok_or_else(|| format!("unknown bench scene `{scene}`"))?;
+    let mut s = build(kind, size)?;
+    for _ in 0..steps {
+        s.step(1.0).map_err(|e| e.to_string())?;
+    }
+    let p = &s.scene.particles;
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by_key(|&i| p.id[i]);
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: f64| {
+        for b in x.to_bits().to_le_bytes() {
+            hash = (hash ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for i in order {
+        eat(p.id[i] as f64);
+        p.pos[i].iter().chain(p.vel[i].iter()).for_each(|&x| eat(x));
+        eat(p.rho[i]);
+        eat(p.pressure[i]);
+        if !p.stress.is_empty() {
+            p.stress[i].iter().for_each(|&x| eat(x));
+        }
+    }
+    Ok(format!(
+        "{} {} particles {} steps {hash:016x}",
+        kind.id(),
+        p.len(),
+        s.steps
+    ))
+}
+
 /// One measured line of the table.
 #[derive(Clone, Debug)]
 pub struct Row {

@@ -136,6 +136,14 @@ pub enum Command {
         #[arg(default_value_t = crate::bench::WARMUP)]
         warmup: u64,
     },
+    /// A bench scene after a number of steps, as one hash of its particles' state (for
+    /// `scripts/same-bytes.sh`: a change of structure must leave it as it was).
+    #[command(hide = true)]
+    BenchDigest {
+        scene: String,
+        size: usize,
+        steps: u64,
+    },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
         name: String,

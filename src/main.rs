@@ -120,6 +120,18 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::BenchDigest { scene, size, steps } => {
+            match sphpms::bench::digest(&scene, size, steps) {
+                Ok(d) => {
+                    sphpms::say!("{d}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    sphpms::note!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Command::BenchOne {
             scene,
             size,
