@@ -2,7 +2,7 @@
 //! `variants.csv` (variant, drift rate, R², settlement, rigidity error, run time) and a figure
 //! of every variant's `dy(t)` of the first body.
 
-use crate::report::plot::{write_figure, Panel, Series};
+use crate::io::plot::{write_figure, Panel, Series};
 use crate::rigid::variants::ALL;
 use crate::runner::{self, RunOptions};
 use crate::scenario;

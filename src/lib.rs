@@ -28,6 +28,7 @@ pub mod kernels;
 pub mod math;
 pub mod neighbors;
 pub mod observe;
+pub mod parallel;
 pub mod particles;
 pub mod physics;
 pub mod report;

@@ -3,6 +3,7 @@
 //! [`PARTIAL`] and renamed into place, so that after a crash (even `kill -9`) each file is
 //! either complete or absent; a leftover `*.partial` file is a write that did not finish.
 pub mod checkpoint;
+pub mod plot;
 pub mod summary;
 pub mod timeseries;
 pub mod units;

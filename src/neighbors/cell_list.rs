@@ -192,7 +192,7 @@ impl CellList {
         let ncell = self.cell_start.len() - 1;
         let mut cell = std::mem::take(&mut self.scratch_cell);
         cell.resize(pos.len(), 0);
-        crate::solver::parallel::par_map(&mut cell, |i| {
+        crate::parallel::par_map(&mut cell, |i| {
             self.cell_index(self.cell_coords(&pos[i])) as u32
         });
         self.scratch_cell = cell;

@@ -25,8 +25,8 @@
 use super::cell_list::image_shifts;
 use super::{CellList, Located, Neighbors};
 use crate::math::{Real, Vec3};
+use crate::parallel::{par_bounds, par_each};
 use crate::particles::Kind;
-use crate::solver::parallel::{par_bounds, par_each};
 
 /// Most particles the lists can index: the top bits of an entry hold its image-shift code.
 pub const MAX_PARTICLES: usize = 1 << SHIFT_BITS;

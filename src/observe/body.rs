@@ -5,11 +5,11 @@
 //! smallest and largest density of the body's particles.
 
 use super::Observer;
+use crate::io::plot::{write_figure, Panel, Series};
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
 use crate::math::Real;
 use crate::particles::Kind;
-use crate::report::plot::{write_figure, Panel, Series};
 use crate::rigid::measure::BodyGauge;
 use crate::solver::Solver;
 use std::collections::BTreeMap;

@@ -9,11 +9,11 @@
 
 use super::reference::{pairs, MARTIN_MOYCE_FRONT, MARTIN_MOYCE_RESIDUAL};
 use super::{geometry, interpolate, Observer};
+use crate::io::plot::{write_figure, Panel, Series};
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
 use crate::math::Real;
 use crate::particles::Kind;
-use crate::report::plot::{write_figure, Panel, Series};
 use crate::scenario::build::BlockInfo;
 use crate::scenario::Scene;
 use crate::solver::Solver;

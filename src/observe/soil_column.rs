@@ -3,11 +3,11 @@
 //! (2h from each), and the settlement of the top layer.
 
 use super::Observer;
+use crate::io::plot::{write_figure, Panel, Series};
 use crate::io::summary::Metric;
 use crate::io::timeseries::TimeSeries;
 use crate::math::Real;
 use crate::particles::Kind;
-use crate::report::plot::{write_figure, Panel, Series};
 use crate::scenario::build::BlockInfo;
 use crate::scenario::Scene;
 use crate::solver::Solver;

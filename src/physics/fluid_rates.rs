@@ -19,8 +19,8 @@ use super::viscosity::monaghan_pi;
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::Neighbors;
-use crate::scenario::build::WaterModel;
-use crate::scenario::schema::Diffusion;
+use crate::physics::models::Diffusion;
+use crate::physics::models::WaterModel;
 
 /// What the force pass reads of a particle (`repr(C)`: the AVX2 pass gathers its fields by
 /// offset).

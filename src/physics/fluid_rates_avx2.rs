@@ -16,7 +16,7 @@ use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::math::{Real, Vec3};
 use crate::neighbors::VerletLists;
-use crate::scenario::schema::Diffusion;
+use crate::physics::models::Diffusion;
 use std::arch::x86_64::*;
 
 /// [`super::fluid_rates::water_continuity`] of particle `i` over Verlet lists, four neighbours

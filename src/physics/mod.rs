@@ -7,6 +7,7 @@ pub mod fluid_rates;
 #[cfg(target_arch = "x86_64")]
 pub mod fluid_rates_avx2;
 pub mod gradient_correction_bonet_lok1999;
+pub mod models;
 pub mod pair_passes;
 pub mod soil;
 pub mod viscosity;

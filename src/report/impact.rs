@@ -2,10 +2,10 @@
 //! Young's modulus, as heat maps, a table and plan-view burial maps.
 
 use super::page::Item;
-use super::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
 use super::render::caption;
 use super::runs::SavedRun;
 use super::snapshots;
+use crate::io::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 

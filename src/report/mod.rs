@@ -5,7 +5,6 @@ pub mod gci;
 pub mod impact;
 pub mod page;
 pub mod plan;
-pub mod plot;
 pub mod queue;
 pub mod render;
 pub mod runs;

@@ -3,9 +3,9 @@
 
 use super::page::Item;
 use super::plan::{Case, Study};
-use super::plot::{write_grid, Axes, Panel, Series};
 use super::runs::SavedRun;
 use super::snapshots;
+use crate::io::plot::{write_grid, Axes, Panel, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -435,7 +435,7 @@ pub fn classify(r: &SavedRun) -> (&'static str, String) {
 
 /// `100 x` with `decimals` decimals, a zero without its sign.
 fn percent(x: f64, decimals: usize) -> String {
-    super::plot::without_negative_zero(format!("{:.decimals$}", 100.0 * x))
+    crate::io::plot::without_negative_zero(format!("{:.decimals$}", 100.0 * x))
 }
 
 /// The stability matrix as a coloured table.

@@ -1,6 +1,7 @@
 //! The scenario file format. Every key is documented here and, with its unit, in the files of
 //! `scenarios/`. Unknown keys are rejected.
 
+pub use crate::physics::models::Diffusion;
 use serde::{Deserialize, Serialize};
 
 /// One scenario file.
@@ -212,15 +213,6 @@ fn default_alpha() -> f64 {
 }
 fn default_delta() -> f64 {
     0.1
-}
-
-#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum Diffusion {
-    #[default]
-    None,
-    Molteni,
-    Fourtakas,
 }
 
 /// Kernel gradient correction of the momentum equation (water and soil).

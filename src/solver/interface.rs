@@ -24,10 +24,10 @@
 //! the medium's reference mass `ρ_m Δd³`, so every pair term keeps Newton's third law; the
 //! force they gather is divided by the body's real mass.
 
-use super::parallel::par_map;
 use super::{Medium, Solver};
 use crate::math::{Mat3, Real};
 use crate::neighbors::Neighbors;
+use crate::parallel::par_map;
 use crate::particles::Kind;
 use crate::physics::walls_adami2012::WallSums;
 

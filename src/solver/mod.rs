@@ -27,19 +27,18 @@
 //! and the Verlet lists' build and check go through `parallel`).
 
 mod interface;
-pub mod parallel;
 mod passes;
 pub mod timestep;
 
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{CellList, Neighbors, VerletLists};
+use crate::parallel::{par_for, par_max, par_min};
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
+use crate::physics::models::{SoilModel, WaterModel};
 use crate::physics::pair_passes::PairPasses;
-use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::schema::LostParticles;
 use crate::scenario::Scene;
-use parallel::{par_for, par_max, par_min};
 use passes::WallState;
 pub use timestep::BlowUp;
 

@@ -2,13 +2,14 @@
 //! the walls' Adami state, the force pass with the kick and drift, the continuity pass and the
 //! density update, with the read-only views of the fields they gather from.
 
-use super::parallel::{par_map, par_max, par_zip2, par_zip3};
 use super::{Medium, Solver};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::Neighbors;
+use crate::parallel::{par_map, par_max, par_zip2, par_zip3};
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{water_acceleration_over, ContinuityIn, MomentumIn, WaterPass};
 use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
+use crate::physics::models::{SoilModel, WaterModel};
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
 use crate::physics::soil::rates::{
     soil_acceleration, soil_acceleration_over, soil_continuity, SoilView,
@@ -16,7 +17,6 @@ use crate::physics::soil::rates::{
 use crate::physics::soil::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::physics::walls_adami2012::WallSums;
 use crate::physics::Fields;
-use crate::scenario::build::{SoilModel, WaterModel};
 use crate::scenario::schema::Slip;
 
 /// What the wall stage gives each wall particle (computed in parallel, then written back).

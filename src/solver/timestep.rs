@@ -60,7 +60,7 @@ pub fn check(
     };
     // The lowest failing id, found in parallel (a minimum: the same on any thread count).
     let worst =
-        super::parallel::par_min(p.len(), |i| failure(i).map(|_| p.id[i]).unwrap_or(u32::MAX));
+        crate::parallel::par_min(p.len(), |i| failure(i).map(|_| p.id[i]).unwrap_or(u32::MAX));
     let worst = (worst != u32::MAX).then(|| {
         let k = p.id.iter().position(|&q| q == worst).unwrap_or(0);
         (worst, failure(k).unwrap_or_default())

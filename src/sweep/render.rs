@@ -2,7 +2,7 @@
 //! swept key and, for two keys, a heat map with the values written in its cells.
 
 use super::Sweep;
-use crate::report::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
+use crate::io::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
 use crate::report::runs::SavedRun;
 use std::collections::BTreeSet;
 use std::path::Path;

@@ -1,6 +1,6 @@
 //! The plotting helper renders PNG and SVG from a small synthetic input (no system fonts).
 use crate::common::temp_dir;
-use sphpms::report::plot::{write_figure, Panel, Series};
+use sphpms::io::plot::{write_figure, Panel, Series};
 
 #[test]
 fn lines_and_markers_render_to_png_and_svg() {

@@ -17,10 +17,10 @@
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::Neighbors;
 use crate::particles::Kind;
+use crate::physics::models::{SoilModel, WallFace};
 use crate::physics::soil::wall_friction_coulomb::CoulombWall;
 use crate::physics::viscosity::monaghan_pi;
 use crate::physics::Fields;
-use crate::scenario::build::{SoilModel, WallFace};
 
 /// Read-only view of the particle fields a soil pass reads.
 pub struct SoilView<'a> {

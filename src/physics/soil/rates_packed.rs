@@ -16,7 +16,7 @@
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::Neighbors;
-use crate::scenario::build::SoilModel;
+use crate::physics::models::SoilModel;
 
 /// What the soil force pass reads of a particle.
 #[derive(Clone, Copy, Debug, Default)]

@@ -1,4 +1,4 @@
-//! The parallel loops of the solver: the only place that names rayon. Each loop writes one
+//! The parallel loops of the solver and the neighbour lists: the only place that names rayon. Each loop writes one
 //! slot per particle, so results are independent of the thread count.
 
 use crate::math::{Real, Vec3};
