@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use sphpms::bench::{build, SceneType};
 use sphpms::particles::Kind;
-use sphpms::solver::{Solver, Stage};
+use sphpms::solver::{pipeline::Stage, Solver};
 
 /// The neighbour search of a pass (the Verlet lists) for every
 /// medium and body particle with no pair physics: what a pass costs before its physics (the
@@ -46,22 +46,22 @@ fn benches(c: &mut Criterion) {
             let mut group = c.benchmark_group(format!("{}, {n} particles", kind.name()));
             group.sample_size(10);
             for (name, stage) in [
-                ("neighbour build (sort, reorder, lists)", Stage::Sort),
+                ("neighbour build (sort, reorder, lists)", Stage::SortIfStale),
                 ("wall pass", Stage::Walls),
                 ("force pass", Stage::Force),
                 ("continuity pass", Stage::Continuity),
             ] {
-                group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
+                group.bench_function(name, |b| b.iter(|| solver.run_stage_alone(stage)));
             }
             if solver.scene.soil.is_some() {
-                solver.soil_reference = true;
+                solver.use_reference_soil_passes(true);
                 for (name, stage) in [
                     ("force pass, reference form", Stage::Force),
                     ("continuity pass, reference form", Stage::Continuity),
                 ] {
-                    group.bench_function(name, |b| b.iter(|| solver.run_stage(stage)));
+                    group.bench_function(name, |b| b.iter(|| solver.run_stage_alone(stage)));
                 }
-                solver.soil_reference = false;
+                solver.use_reference_soil_passes(false);
             }
             group.bench_function("neighbour search alone (no pair physics)", |b| {
                 b.iter(|| std::hint::black_box(scan_only(&solver)))

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Byte-identity check for changes of structure: runs every canonical scenario at its default
-# resolution (the impacts at Δd 0.15 m to 1 s), compare-variants resting-body and the bench's
+# resolution (the impacts to 1 s: at Δd 0.15 m their tanks leave the domain), compare-variants resting-body and the bench's
 # scenes at their check sizes, and hashes timeseries.csv, the last VTU snapshot, variants.csv
 # and the bench scenes' state. Compares with scripts/same-bytes.sha256, or writes it.
 # usage: scripts/same-bytes.sh [--write] [BIN]   (BIN defaults to target/release/sphpms)
@@ -18,7 +18,7 @@ jobs=()
 for f in scenarios/*.toml; do
   name=$(basename "$f" .toml)
   case $name in
-    impact-*) jobs+=("scenario $name --set numerics.spacing=0.15 --set numerics.end_time=1.0") ;;
+    impact-*) jobs+=("scenario $name --set numerics.end_time=1.0") ;;
     *) jobs+=("scenario $name") ;;
   esac
 done

@@ -229,8 +229,8 @@ pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
         let n = root(target as f64).round().max(6.0);
         let (sc, _) = scenario::load_str(&box_text(kind, BOX / n), "bench", &[])
             .map_err(|e| e.to_string())?;
-        let cfl = sc.numerics.cfl;
-        return Solver::new(Scene::build(&sc)?, cfl, None).map(|s| set_in_motion(kind, s));
+        return Solver::from_scene(Scene::build(&sc)?, &sc.numerics)
+            .map(|s| set_in_motion(kind, s));
     }
     let mut spacing = 0.02;
     let mut scene = None;
@@ -239,14 +239,14 @@ pub fn build(kind: SceneType, target: usize) -> Result<Solver, String> {
             .map_err(|e| e.to_string())?;
         let s = Scene::build(&sc)?;
         let n = s.particles.len();
-        scene = Some((s, sc.numerics.cfl));
+        scene = Some((s, sc.numerics));
         if (n as f64 / target as f64 - 1.0).abs() < 0.1 {
             break;
         }
         spacing *= root(n as f64 / target as f64);
     }
-    let (scene, cfl) = scene.ok_or("no scene")?;
-    Solver::new(scene, cfl, None).map(|s| set_in_motion(kind, s))
+    let (scene, numerics) = scene.ok_or("no scene")?;
+    Solver::from_scene(scene, &numerics).map(|s| set_in_motion(kind, s))
 }
 
 /// The state of the bench scene `scene` (an id of [`SceneType`]) of about `size` particles
@@ -281,7 +281,7 @@ pub fn digest(scene: &str, size: usize, steps: u64) -> Result<String, String> {
         "{} {} particles {} steps {hash:016x}",
         kind.id(),
         p.len(),
-        s.steps
+        s.clock.steps
     ))
 }
 
@@ -369,13 +369,13 @@ pub fn measure(
         for _ in 0..warmup {
             s.step(1.0).map_err(|e| e.to_string())?;
         }
-        let (pairs0, builds0) = (s.interactions, s.rebuilds);
+        let (pairs0, builds0) = (s.clock.interactions, s.clock.rebuilds);
         let t0 = Instant::now();
         for _ in 0..steps {
             s.step(1.0).map_err(|e| e.to_string())?;
         }
         let wall = t0.elapsed().as_secs_f64();
-        let pairs = (s.interactions - pairs0) as f64;
+        let pairs = (s.clock.interactions - pairs0) as f64;
         Ok(Row {
             scene: kind.name(),
             threads,
@@ -387,7 +387,7 @@ pub fn measure(
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             interactions_per_s: pairs / wall,
             bytes_per_particle: peak_rss() / n as f64,
-            builds_per_step: (s.rebuilds - builds0) as f64 / steps as f64,
+            builds_per_step: (s.clock.rebuilds - builds0) as f64 / steps as f64,
             runs: 1,
             median_particle_steps_per_s: n as f64 * steps as f64 / wall,
         })
@@ -630,4 +630,140 @@ pub fn parse_row(line: &str) -> Option<Row> {
         median_particle_steps_per_s: c[11].parse().ok()?,
         warmup: c[12].parse().ok()?,
     })
+}
+
+/// One measurement of the `bench` command's plan: scene, size, timed steps, threads, runs per
+/// round.
+type Planned = (SceneType, usize, u64, usize, usize);
+
+/// The `bench` command: every scene type at every size on `threads` threads (and on 1 at the
+/// middle and smallest sizes), `rounds` rounds of `bench-one` processes, the fastest run of
+/// each kept; prints the table and its checks and writes them to `out` (bench.csv, bench.md).
+/// An error carries its exit code (2: bad input or output, 3: a failed measurement).
+pub fn run(
+    sizes: &[usize],
+    steps: u64,
+    (warmup, rounds): (u64, usize),
+    threads: usize,
+    out: &std::path::Path,
+) -> Result<(), (u8, String)> {
+    if rounds == 0 {
+        return Err((
+            2,
+            "option `--rounds`: 0 (at least one round is needed)".into(),
+        ));
+    }
+    crate::io::ensure_writable(out, 0).map_err(|e| (2, e))?;
+    let exe = std::env::current_exe().map_err(|e| {
+        (
+            2,
+            format!("cannot find this program to run the measurements: {e}"),
+        )
+    })?;
+    let plan = plan(sizes, steps, threads);
+    // Rounds over the whole plan rather than repeats in a row, so that a busy minute of the
+    // machine slows one round of many measurements, not every round of one.
+    let mut runs = vec![Vec::new(); plan.len()];
+    for round in 1..=rounds {
+        for (m, planned) in plan.iter().enumerate() {
+            runs[m].extend(measure_in_processes(
+                &exe,
+                planned,
+                warmup,
+                (round, rounds),
+            )?);
+        }
+    }
+    let rows: Vec<_> = runs.iter().map(|r| best_of(r)).collect();
+    crate::say!("{}", table(&rows).trim_end());
+    let checks = checks(&rows, threads);
+    crate::say!("\n{}", checks.trim_end());
+    let md = out.join("bench.md");
+    let page = table(&rows) + "\n" + &checks;
+    crate::io::atomic_write(&md, page.as_bytes())
+        .map_err(|e| (2, format!("{}: {e}", md.display())))?;
+    let csv = out.join("bench.csv");
+    let text: Vec<String> = std::iter::once(CSV_HEADER.to_string())
+        .chain(rows.iter().map(csv_row))
+        .collect();
+    crate::io::atomic_write(&csv, (text.join("\n") + "\n").as_bytes())
+        .map_err(|e| (2, format!("{}: {e}", csv.display())))?;
+    crate::say!("written to {} and {}", csv.display(), md.display());
+    Ok(())
+}
+
+/// The measurements of a `bench` run.
+fn plan(sizes: &[usize], steps: u64, threads: usize) -> Vec<Planned> {
+    let mut plan = Vec::new();
+    for kind in SceneType::ALL {
+        for &n in sizes {
+            // The same timed steps at every size (at least 10, so that a water scene's include
+            // a build of its Verlet lists, about every 7 steps in the bench's flows, and rows
+            // of every size have the same share of builds).
+            let k = steps.max(10);
+            // Runs per round: small scenes time well under a second, where one busy moment of
+            // a shared machine weighs most, and a 2-thread run is slowed by a busy moment on
+            // either vCPU: the scenes up to the speed targets' size run more often (4 runs up
+            // to 50k particles, 2 up to 300k; they cost little next to the 1M rows).
+            let repeats = match n {
+                0..=50_000 => 4,
+                50_001..=300_000 => 2,
+                _ => 1,
+            };
+            plan.push((kind, n, k, threads, repeats));
+            // 1-thread rows at the middle size (the speed-up) and at the smallest (small scenes).
+            if threads > 1 && (n == sizes[sizes.len() / 2] || n == sizes[0]) {
+                plan.push((kind, n, k, 1, repeats));
+            }
+        }
+    }
+    plan
+}
+
+/// The runs of one planned measurement in one round, each in a fresh `bench-one` process (its
+/// peak resident set is the scene's).
+fn measure_in_processes(
+    exe: &std::path::Path,
+    &(kind, n, k, t, repeats): &Planned,
+    warmup: u64,
+    (round, rounds): (usize, usize),
+) -> Result<Vec<Row>, (u8, String)> {
+    crate::note!(
+        "round {round}/{rounds}: {} at about {n} particles, {t} thread(s), {k} steps after {warmup}{} ...",
+        kind.name(),
+        if repeats > 1 {
+            format!(", {repeats} runs")
+        } else {
+            String::new()
+        }
+    );
+    (0..repeats)
+        .map(|_| {
+            let args = [
+                "bench-one".to_string(),
+                kind.id().to_string(),
+                n.to_string(),
+                k.to_string(),
+                t.to_string(),
+                warmup.to_string(),
+            ];
+            let run = std::process::Command::new(exe).args(args).output();
+            run.ok()
+                .filter(|o| o.status.success())
+                .and_then(|o| {
+                    parse_row(
+                        String::from_utf8_lossy(&o.stdout)
+                            .lines()
+                            .last()
+                            .unwrap_or(""),
+                    )
+                })
+                .ok_or_else(|| {
+                    (
+                        3,
+                        format!("{} at {n} particles: the measurement failed", kind.name()),
+                    )
+                })
+        })
+        .collect()
 }

@@ -22,6 +22,7 @@ macro_rules! note {
 
 pub mod bench;
 pub mod cli;
+pub mod commands;
 pub mod compare;
 pub mod io;
 pub mod kernels;

@@ -9,7 +9,7 @@ use crate::io::{atomic_write, ensure_writable, units, vtu};
 use crate::observe::{self, energy};
 use crate::particles::Kind;
 use crate::scenario::{Loaded, Scene};
-use crate::solver::Solver;
+use crate::solver::{BlowUp, Solver};
 use crate::version;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -72,7 +72,7 @@ fn snapshot(out: Option<&Path>, solver: &Solver, plan: &mut Schedule) -> std::io
         Some(dir) => vtu::write_snapshot(
             dir,
             &solver.scene.particles,
-            solver.time,
+            solver.clock.time,
             &mut plan.snapshots,
         ),
         None => Ok(()),
@@ -101,15 +101,47 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
     rayon::scope(|_| run_on_worker(loaded, opts))
 }
 
+/// A run in progress: what the loop and the end of the run share.
+struct Run<'a> {
+    loaded: &'a Loaded,
+    file: String,
+    out: Option<&'a Path>,
+    params_hash: String,
+    solver: Solver,
+    observers: Vec<Box<dyn observe::Observer>>,
+    series: TimeSeries,
+    plan: Schedule,
+}
+
+impl Run<'_> {
+    fn io(&self) -> impl Fn(std::io::Error) -> RunError + '_ {
+        move |e| {
+            RunError::Io(format!(
+                "{}: {e}",
+                self.out
+                    .map(|d| d.display().to_string())
+                    .unwrap_or_default()
+            ))
+        }
+    }
+}
+
 fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let mut run = start(loaded, opts)?;
+    let wall_start = Instant::now();
+    let outcome = time_loop(&mut run, opts, wall_start)?;
+    finish(run, outcome, wall_start)
+}
+
+/// The solver and observers of a run, its time series and output schedule: fresh (the first
+/// row and snapshot written), or from the checkpoint of a resumed run.
+fn start<'a>(loaded: &'a Loaded, opts: &'a RunOptions) -> Result<Run<'a>, RunError> {
     let file = loaded.path.display().to_string();
     let sc = &loaded.scenario;
     let scene = Scene::build(sc).map_err(|m| RunError::Input(format!("{file}: {m}")))?;
     let observers = observe::build(sc, &scene);
-    let mut solver = Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed)
+    let mut solver = Solver::from_scene(scene, &sc.numerics)
         .map_err(|m| RunError::Input(format!("{file}: {m}")))?;
-    solver.relaxation_time = sc.numerics.relaxation_time;
-    solver.lost_particles = sc.numerics.lost_particles;
     let out = opts.out.as_deref();
     let params_hash = version::parameters_hash(&loaded.resolved);
     let checkpoint = match (out, opts.resume) {
@@ -126,28 +158,16 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
         )
         .map_err(RunError::Io)?;
     }
+    let columns = columns(&observers, solver.scene.dimension);
+    let csv_path = out.map(|d| d.join("timeseries.csv"));
+    let n = &sc.numerics;
     let io = |e: std::io::Error| {
         RunError::Io(format!(
             "{}: {e}",
             out.map(|d| d.display().to_string()).unwrap_or_default()
         ))
     };
-
-    let mut columns = vec![
-        "time_s".to_string(),
-        "dt_s".into(),
-        "kinetic_energy_J".into(),
-        "max_speed_m_s".into(),
-        "energy_J".into(),
-    ];
-    for o in &observers {
-        columns.extend(o.columns());
-    }
-    let dim = solver.scene.dimension;
-    let columns: Vec<String> = columns.iter().map(|c| units::column(c, dim)).collect();
-    let csv_path = out.map(|d| d.join("timeseries.csv"));
-    let n = &sc.numerics;
-    let (mut series, mut plan) = match checkpoint {
+    let (series, plan) = match checkpoint {
         Some(ck) => {
             solver
                 .restore(&ck.solver, ck.particles, &ck.bodies)
@@ -180,87 +200,166 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
             (series, plan)
         }
     };
+    Ok(Run {
+        loaded,
+        file,
+        out,
+        params_hash,
+        solver,
+        observers,
+        series,
+        plan,
+    })
+}
+
+/// The columns of `timeseries.csv`: the run's own, then each observer's, with their units.
+fn columns(observers: &[Box<dyn observe::Observer>], dim: u8) -> Vec<String> {
+    let mut columns = vec![
+        "time_s".to_string(),
+        "dt_s".into(),
+        "kinetic_energy_J".into(),
+        "max_speed_m_s".into(),
+        "energy_J".into(),
+    ];
+    for o in observers {
+        columns.extend(o.columns());
+    }
+    columns.iter().map(|c| units::column(c, dim)).collect()
+}
+
+/// Steps to the end time, writing rows, snapshots and checkpoints on their schedules; returns
+/// the blow-up that stopped it, if one did (an interruption is an error: checkpoint written).
+fn time_loop(
+    run: &mut Run,
+    opts: &RunOptions,
+    start: Instant,
+) -> Result<Result<(), BlowUp>, RunError> {
+    let n = &run.loaded.scenario.numerics;
     let bar = progress_bar(opts.progress, n.end_time);
-    bar.set_position((solver.time / n.end_time * 1000.0) as u64);
-    let start = Instant::now();
+    bar.set_position((run.solver.clock.time / n.end_time * 1000.0) as u64);
     let mut last_checkpoint = Instant::now();
     let eps = 1e-9 * n.end_time;
-    let mut outcome = Ok(());
-    let mut excluded_told = solver.excluded.len();
-    while solver.time < n.end_time - eps {
-        let dt_max = (plan.next_output.min(n.end_time) - solver.time).max(eps);
-        if let Err(b) = solver.step(dt_max) {
-            outcome = Err(b);
-            break;
+    let mut excluded_told = run.solver.excluded.len();
+    while run.solver.clock.time < n.end_time - eps {
+        let dt_max = (run.plan.next_output.min(n.end_time) - run.solver.clock.time).max(eps);
+        if let Err(b) = run.solver.step(dt_max) {
+            bar.finish_and_clear();
+            return Ok(Err(b));
         }
+        let solver = &run.solver;
         if solver.excluded.len() > excluded_told {
             tell_excluded(&bar, &solver.excluded[excluded_told..], excluded_told);
             excluded_told = solver.excluded.len();
         }
-        if solver.time >= plan.next_output - eps || solver.time >= n.end_time - eps {
-            record(&mut series, &solver, &observers).map_err(io)?;
-            plan.next_output += n.output_interval;
-            bar.set_position((solver.time / n.end_time * 1000.0) as u64);
+        let time = solver.clock.time;
+        if time >= run.plan.next_output - eps || time >= n.end_time - eps {
+            record(&mut run.series, solver, &run.observers).map_err(run.io())?;
+            run.plan.next_output += n.output_interval;
+            bar.set_position((time / n.end_time * 1000.0) as u64);
         }
-        if solver.time >= plan.next_snapshot - eps {
-            snapshot(out, &solver, &mut plan).map_err(io)?;
-            plan.next_snapshot += n.snapshot_interval;
+        if time >= run.plan.next_snapshot - eps {
+            let (out, solver) = (run.out, &run.solver);
+            snapshot(out, solver, &mut run.plan).map_err(run.io())?;
+            run.plan.next_snapshot += n.snapshot_interval;
         }
-        let Some(dir) = out else { continue };
-        let stop = opts.stop_after_steps.is_some_and(|k| solver.steps >= k)
+        let Some(dir) = run.out else { continue };
+        let steps = run.solver.clock.steps;
+        let stop = opts.stop_after_steps.is_some_and(|k| steps >= k)
             || opts
                 .interrupt
                 .as_ref()
                 .is_some_and(|f| f.load(Ordering::SeqCst));
-        let due = (n.checkpoint_steps > 0 && solver.steps % n.checkpoint_steps == 0)
+        let due = (n.checkpoint_steps > 0 && steps.is_multiple_of(n.checkpoint_steps))
             || (n.checkpoint_minutes > 0.0
                 && last_checkpoint.elapsed().as_secs_f64() >= 60.0 * n.checkpoint_minutes);
         if stop || due {
-            let wall = plan.wall_before + start.elapsed().as_secs_f64();
-            write_checkpoint(dir, loaded, &params_hash, &solver, &series, &plan, wall)
-                .map_err(io)?;
+            let wall = run.plan.wall_before + start.elapsed().as_secs_f64();
+            write_checkpoint(dir, run, wall).map_err(run.io())?;
             last_checkpoint = Instant::now();
         }
         if stop {
             bar.finish_and_clear();
-            let wall = plan.wall_before + start.elapsed().as_secs_f64();
-            let status = format!("interrupted at step {}; resume with --resume", solver.steps);
-            write_summary(
-                dir,
-                &summarize(loaded, &solver, BTreeMap::new(), status, wall),
-            )?;
+            let wall = run.plan.wall_before + start.elapsed().as_secs_f64();
+            let status = format!("interrupted at step {steps}; resume with --resume");
+            let summary = summarize(run.loaded, &run.solver, BTreeMap::new(), status, wall);
+            write_summary(dir, &summary)?;
             return Err(RunError::Interrupted {
-                time: solver.time,
-                steps: solver.steps,
+                time: run.solver.clock.time,
+                steps,
                 out: dir.display().to_string(),
             });
         }
     }
     bar.finish_and_clear();
-    let wall = plan.wall_before + start.elapsed().as_secs_f64();
-    if plan.snapshots.last().is_none_or(|s| s.0 < solver.time) {
-        snapshot(out, &solver, &mut plan).map_err(io)?;
-    }
+    Ok(Ok(()))
+}
 
+/// The end of a run: the last snapshot, the observers' metrics (of a completed run), the
+/// run's own, and the summary.
+fn finish(
+    mut run: Run,
+    outcome: Result<(), BlowUp>,
+    start: Instant,
+) -> Result<RunResult, RunError> {
+    let wall = run.plan.wall_before + start.elapsed().as_secs_f64();
+    let (out, solver) = (run.out, &run.solver);
+    if run
+        .plan
+        .snapshots
+        .last()
+        .is_none_or(|s| s.0 < solver.clock.time)
+    {
+        snapshot(out, solver, &mut run.plan).map_err(run.io())?;
+    }
     let mut metrics = BTreeMap::new();
     let status = match &outcome {
         Ok(()) => {
-            for o in &observers {
-                metrics.extend(o.finish(&series, &solver, out).map_err(RunError::Io)?);
+            for o in &run.observers {
+                metrics.extend(o.finish(&run.series, solver, out).map_err(RunError::Io)?);
             }
             "completed".to_string()
         }
         Err(b) => format!("stopped: {b}"),
     };
-    metrics.extend(energy_metrics(&series, &solver));
+    metrics.extend(energy_metrics(&run.series, solver));
+    metrics.extend(particle_metrics(solver));
+    for m in metrics.values_mut() {
+        m.unit = units::unit(&m.unit, solver.scene.dimension);
+    }
+    let summary = summarize(run.loaded, solver, metrics, status, wall);
+    if let Some(dir) = out {
+        write_summary(dir, &summary)?;
+        if outcome.is_ok() {
+            // The run is complete: nothing is left to resume.
+            let _ = std::fs::remove_file(dir.join(checkpoint::FILE));
+        }
+    }
+    match outcome {
+        Ok(()) => Ok(RunResult {
+            summary,
+            series: run.series,
+        }),
+        Err(b) => Err(RunError::BlowUp {
+            file: run.file,
+            message: b.to_string(),
+            out: out
+                .map(|d| d.display().to_string())
+                .unwrap_or_else(|| "(nowhere)".into()),
+        }),
+    }
+}
+
+/// The particle counts of the summary.
+fn particle_metrics(solver: &Solver) -> BTreeMap<String, Metric> {
+    let mut metrics = BTreeMap::new();
     metrics.insert(
         "particles_medium".into(),
-        Metric::new(count(&solver, Kind::Medium) as f64, "-", "medium particles"),
+        Metric::new(count(solver, Kind::Medium) as f64, "-", "medium particles"),
     );
     metrics.insert(
         "particles_lost".into(),
         Metric::new(
-            count(&solver, Kind::Lost) as f64,
+            count(solver, Kind::Lost) as f64,
             "-",
             "medium particles excluded when they left the domain (numerics.lost_particles = \"exclude\")",
         ),
@@ -273,27 +372,7 @@ fn run_on_worker(loaded: &Loaded, opts: &RunOptions) -> Result<RunResult, RunErr
             "block sites left empty because they lie within half a spacing of a body's box",
         ),
     );
-    for m in metrics.values_mut() {
-        m.unit = units::unit(&m.unit, dim);
-    }
-    let summary = summarize(loaded, &solver, metrics, status, wall);
-    if let Some(dir) = out {
-        write_summary(dir, &summary)?;
-        if outcome.is_ok() {
-            // The run is complete: nothing is left to resume.
-            let _ = std::fs::remove_file(dir.join(checkpoint::FILE));
-        }
-    }
-    match outcome {
-        Ok(()) => Ok(RunResult { summary, series }),
-        Err(b) => Err(RunError::BlowUp {
-            file,
-            message: b.to_string(),
-            out: out
-                .map(|d| d.display().to_string())
-                .unwrap_or_else(|| "(nowhere)".into()),
-        }),
-    }
+    metrics
 }
 
 fn write_summary(dir: &Path, summary: &Summary) -> Result<(), RunError> {
@@ -302,20 +381,13 @@ fn write_summary(dir: &Path, summary: &Summary) -> Result<(), RunError> {
         .map_err(|e| RunError::Io(format!("{}: {e}", dir.display())))
 }
 
-fn write_checkpoint(
-    dir: &Path,
-    loaded: &Loaded,
-    params_hash: &str,
-    solver: &Solver,
-    series: &TimeSeries,
-    plan: &Schedule,
-    wall_s: f64,
-) -> std::io::Result<()> {
+fn write_checkpoint(dir: &Path, run: &Run, wall_s: f64) -> std::io::Result<()> {
+    let (loaded, solver, series, plan) = (run.loaded, &run.solver, &run.series, &run.plan);
     Checkpoint {
         magic: Checkpoint::magic(),
         code_version: version::code_version(),
         scenario: loaded.scenario.name.clone(),
-        parameters_hash: params_hash.to_string(),
+        parameters_hash: run.params_hash.clone(),
         solver: solver.state(),
         particles: solver.scene.particles.clone(),
         bodies: solver
@@ -406,7 +478,13 @@ fn record(
             vmax = vmax.max(p.vel[i].norm());
         }
     }
-    let mut row = vec![s.time, s.last_dt, ke, vmax, energy::mechanical_energy(s)];
+    let mut row = vec![
+        s.clock.time,
+        s.clock.last_dt,
+        ke,
+        vmax,
+        energy::mechanical_energy(s),
+    ];
     for o in observers.iter() {
         row.extend(o.record(s));
     }
@@ -447,13 +525,17 @@ fn summarize(
         metrics,
         timing: Timing {
             wall_s: wall,
-            steps: s.steps,
-            neighbour_builds: s.rebuilds,
+            steps: s.clock.steps,
+            neighbour_builds: s.clock.rebuilds,
             particles,
-            particle_steps_per_s: per_s(particles as f64 * s.steps as f64),
-            interactions_per_s: per_s(s.interactions as f64),
-            simulated_s: s.time,
-            wall_s_per_simulated_s: if s.time > 0.0 { wall / s.time } else { 0.0 },
+            particle_steps_per_s: per_s(particles as f64 * s.clock.steps as f64),
+            interactions_per_s: per_s(s.clock.interactions as f64),
+            simulated_s: s.clock.time,
+            wall_s_per_simulated_s: if s.clock.time > 0.0 {
+                wall / s.clock.time
+            } else {
+                0.0
+            },
             threads: rayon::current_num_threads(),
             pair_passes: s.pair_passes().to_string(),
         },

@@ -2,8 +2,10 @@
 //! Verlet lists kept across steps on top of it, and a brute-force reference used by the tests.
 pub mod brute_force;
 pub mod cell_list;
+pub mod neighbourhood;
 pub mod verlet_list;
 pub use cell_list::{CellList, Domain};
+pub use neighbourhood::Neighbourhood;
 pub use verlet_list::VerletLists;
 
 use crate::math::{Real, Vec3};

@@ -114,12 +114,11 @@ impl Observer for BodyObserver {
         });
         // The particles' density in the body's own units (the interface coupling computes them
         // at the medium's reference density): the seed's PMS lets it drift.
-        let scale = b.mass_ratio();
         let (rho_min, rho_max) =
             b.ids
                 .iter()
                 .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &id| {
-                    let r = p.rho[slot[id as usize]] * scale;
+                    let r = b.real_density(p.rho[slot[id as usize]]);
                     (lo.min(r), hi.max(r))
                 });
         vec![

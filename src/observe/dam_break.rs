@@ -115,7 +115,7 @@ impl Observer for DamBreak {
 
     fn record(&self, s: &Solver) -> Vec<f64> {
         let (front, residual) = self.front_and_residual(s);
-        let t = s.time;
+        let t = s.clock.time;
         vec![
             front,
             residual,

@@ -27,12 +27,12 @@ pub fn soil_elastic_energy(dp: &DruckerPrager, sigma: &Mat3, rho: Real) -> Real 
     (p * p / (2.0 * dp.bulk) + s.component_mul(&s).sum() / (4.0 * dp.shear)) / rho
 }
 
-/// Real mass of particle `i` (kg): a body particle's mass in the passes may be the medium's
-/// (`RigidBody::pair_density`).
+/// Real mass of particle `i` (kg): a body particle's, its body's (its mass in the passes may be
+/// the medium's, `RigidBody::real_mass`).
 fn real_mass(s: &Solver, i: usize) -> Real {
     let p = &s.scene.particles;
     match p.kind[i] {
-        Kind::Body => p.mass[i] * s.scene.bodies.bodies[p.body[i] as usize].mass_ratio(),
+        Kind::Body => s.scene.bodies.bodies[p.body[i] as usize].real_mass(p.mass[i]),
         _ => p.mass[i],
     }
 }
@@ -49,7 +49,7 @@ pub fn mechanical_energy(s: &Solver) -> Real {
         e += real_mass(s, i) * (0.5 * p.vel[i].norm_squared() - g.dot(&p.pos[i]));
         if p.kind[i] == Kind::Medium {
             e += p.mass[i]
-                * match s.medium {
+                * match s.config.medium {
                     Medium::Water(w) => water_internal_energy(&w.eos, p.rho[i]),
                     Medium::Soil(m) => soil_elastic_energy(&m.dp, &p.stress[i], p.rho[i]),
                 };

@@ -104,7 +104,7 @@ impl Observer for HydrostaticPressure {
         if let Some(dir) = out {
             let depth_max = samples.iter().map(|s| self.top - s.0).fold(0.0, Real::max);
             let panel = Panel {
-                title: format!("Hydrostatic column at t = {:.2} s", s.time),
+                title: format!("Hydrostatic column at t = {:.2} s", s.clock.time),
                 x_label: "depth H - y (m)".into(),
                 y_label: "pressure (kPa)".into(),
                 series: vec![

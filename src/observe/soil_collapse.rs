@@ -135,7 +135,7 @@ impl Observer for SoilCollapse {
                 ));
             }
             let collapse = Panel {
-                title: format!("Final shape at t = {:.2} s", s.time),
+                title: format!("Final shape at t = {:.2} s", s.clock.time),
                 x_label: "x (m)".into(),
                 y_label: "y (m)".into(),
                 series: shape,

@@ -145,7 +145,7 @@ impl Observer for SoilColumn {
         if let Some(dir) = out {
             let depth = self.top - self.bottom;
             let panel = Panel {
-                title: format!("Soil column at t = {:.2} s", s.time),
+                title: format!("Soil column at t = {:.2} s", s.clock.time),
                 x_label: "depth H - y (m)".into(),
                 y_label: "stress (kPa, compression negative)".into(),
                 series: vec![

@@ -59,7 +59,8 @@ impl PairPasses {
         water_continuity(v, rec, lists, i)
     }
 
-    /// [`water_acceleration`] of particle `i` (the scalar form with the gradient correction).
+    /// [`water_acceleration`] of particle `i`. The AVX2 form has no gradient correction: a
+    /// force pass with the correction runs on the scalar form (`PairPasses::default()`).
     #[inline]
     pub fn acceleration(
         &self,
@@ -69,7 +70,8 @@ impl PairPasses {
         i: usize,
     ) -> (Vec3, u32) {
         #[cfg(target_arch = "x86_64")]
-        if self.avx2 && v.correction.is_empty() {
+        if self.avx2 {
+            debug_assert!(v.correction.is_empty());
             // SAFETY: as in `continuity`.
             return unsafe { super::fluid_rates_avx2::water_acceleration(v, rec, lists, i) };
         }

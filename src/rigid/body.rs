@@ -121,6 +121,23 @@ impl RigidBody {
         self.density / self.pair_density
     }
 
+    /// The real mass (kg) of a particle of this body that carries `pass_mass` in the passes.
+    pub fn real_mass(&self, pass_mass: Real) -> Real {
+        pass_mass * self.mass_ratio()
+    }
+
+    /// The density (kg/m³) in the body's own units of a particle of this body whose density in
+    /// the passes is `pass_rho`.
+    pub fn real_density(&self, pass_rho: Real) -> Real {
+        pass_rho * self.mass_ratio()
+    }
+
+    /// The acceleration (m/s²) of a particle of this body from the force per mass `a` it
+    /// gathered in the passes on the mass it carries there.
+    pub fn real_acceleration(&self, a: Vec3) -> Vec3 {
+        a / self.mass_ratio()
+    }
+
     /// Inertia tensor about the centre at orientation `q`, and its inverse.
     fn inertia_at(&self, q: &UnitQuaternion<Real>) -> (Mat3, Mat3) {
         let r = quaternion::matrix(q);
@@ -182,7 +199,13 @@ impl RigidBody {
     }
 
     /// Replaces the provisional motion `x̂, v̂` of the particles by a rigid one (`acc`: the
-    /// particles' accelerations with the body's real masses).
+    /// particles' accelerations with the body's real masses). Each idea of the variant table
+    /// (`docs/method.md`, "The PMS variants") is one function below: the centre (eq. 9,
+    /// [`Self::centre_plain_mean`], [`Self::centre_mass_mean`], [`Self::centre_momentum`]), the
+    /// rotation (eq. 10, [`Self::angular_momentum`]; exact: [`Self::rotate`]), the force-based
+    /// motion ([`Self::newton_euler`]), the placement (eqs. 11-12, [`Self::place_linearised`],
+    /// [`Self::place_exact`]) and the density reset ([`Self::reset_density`]); when the
+    /// correction runs (`rigid_continuity`) is the solver's choice of stage.
     pub fn correct(
         &mut self,
         p: &mut Particles,
@@ -191,10 +214,37 @@ impl RigidBody {
         gravity: &Vec3,
         dt: Real,
     ) {
-        let n = self.ids.len();
         let slots: Vec<usize> = self.ids.iter().map(|&id| slot[id as usize]).collect();
         let x0 = self.centre;
-        let m_mean = self.total_mass / n as Real;
+        let (force, torque) = self.force_and_torque(&slots, acc, &x0);
+        self.contact_force = force - gravity * self.total_mass;
+        let v = self.variant;
+        let exact = v.force_based || v.rotation == Rotation::Exact;
+        let (x1, vel) = if self.held {
+            self.hold(&x0)
+        } else if v.force_based {
+            self.newton_euler(&force, &torque, &x0, dt)
+        } else {
+            self.provisional_motion(p, &slots, &x0, dt, exact)
+        };
+        self.velocity = vel;
+        if exact && !self.held {
+            (self.orientation, self.omega) = self.rotate(&self.angular_momentum, dt);
+        }
+        if exact {
+            self.place_exact(p, &slots, &x1, &vel);
+        } else {
+            self.place_linearised(p, &slots, &x0, &x1, dt);
+        }
+        if v.density_reset {
+            self.reset_density(p, &slots);
+        }
+        self.centre = x1;
+    }
+
+    /// The net force and the torque about `x0` of the particles' accelerations times their
+    /// real masses, at the positions `x^t`.
+    fn force_and_torque(&self, slots: &[usize], acc: &[Vec3], x0: &Vec3) -> (Vec3, Vec3) {
         let mut force = Vec3::zeros();
         let mut torque = Vec3::zeros();
         for (k, &s) in slots.iter().enumerate() {
@@ -202,91 +252,131 @@ impl RigidBody {
             force += f;
             torque += (self.x_start[k] - x0).cross(&f);
         }
-        self.contact_force = force - gravity * self.total_mass;
-        let v = self.variant;
-        let exact = v.force_based || v.rotation == Rotation::Exact;
-        let (x1, vel) = if self.held {
-            self.angular_momentum = Vec3::zeros();
-            self.omega = Vec3::zeros();
-            (x0, Vec3::zeros())
-        } else if v.force_based {
-            // Newton-Euler: V += F/M Δt, L += τ Δt (world frame; the gyroscopic term of Euler's
-            // equation is the turning of I(q) in ω = I(q)⁻¹ L).
-            self.velocity += force / self.total_mass * dt;
-            self.angular_momentum += torque * dt;
-            (x0 + self.velocity * dt, self.velocity)
-        } else {
-            let x1 = match v.centre {
-                // Seed eq. (9): X = (1/N) Σ x̂.
-                Centre::PlainMean => {
-                    slots.iter().fold(Vec3::zeros(), |a, &s| a + p.pos[s]) / n as Real
-                }
-                Centre::MassMean => {
-                    slots
-                        .iter()
-                        .zip(&self.mass)
-                        .fold(Vec3::zeros(), |a, (&s, &m)| a + p.pos[s] * m)
-                        / self.total_mass
-                }
-                Centre::Momentum => {
-                    x0 + slots
-                        .iter()
-                        .zip(&self.mass)
-                        .fold(Vec3::zeros(), |a, (&s, &m)| a + p.vel[s] * m)
-                        / self.total_mass
-                        * dt
-                }
-            };
-            // Seed eq. (10): ω = m I_G⁻¹ Σ x^G × v̂ (plain: one mean mass m; else each m_i).
-            let weight = |k: usize| {
-                if v.centre == Centre::PlainMean {
+        (force, torque)
+    }
+
+    /// A held body stays where it is, at rest.
+    fn hold(&mut self, x0: &Vec3) -> (Vec3, Vec3) {
+        self.angular_momentum = Vec3::zeros();
+        self.omega = Vec3::zeros();
+        (*x0, Vec3::zeros())
+    }
+
+    /// `newton-euler`: `V += F/M Δt`, `L += τ Δt` (world frame; the gyroscopic term of Euler's
+    /// equation is the turning of `I(q)` in `ω = I(q)⁻¹ L`), `X += V Δt`.
+    fn newton_euler(&mut self, force: &Vec3, torque: &Vec3, x0: &Vec3, dt: Real) -> (Vec3, Vec3) {
+        self.velocity += force / self.total_mass * dt;
+        self.angular_momentum += torque * dt;
+        (x0 + self.velocity * dt, self.velocity)
+    }
+
+    /// The seed's PMS: the rigid motion recovered from the provisional particles, the centre by
+    /// the variant's eq. (9) and the angular momentum by eq. (10) (and, linearised, `ω` from it).
+    fn provisional_motion(
+        &mut self,
+        p: &Particles,
+        slots: &[usize],
+        x0: &Vec3,
+        dt: Real,
+        exact: bool,
+    ) -> (Vec3, Vec3) {
+        let x1 = match self.variant.centre {
+            Centre::PlainMean => self.centre_plain_mean(p, slots),
+            Centre::MassMean => self.centre_mass_mean(p, slots),
+            Centre::Momentum => self.centre_momentum(p, slots, x0, dt),
+        };
+        let (r, w) = self.lever_arms_and_weights(x0);
+        let l = self.angular_momentum(p, slots, &r, &w);
+        self.angular_momentum = l;
+        if !exact {
+            self.omega = inertia(&r, &w)
+                .try_inverse()
+                .map(|inv| inv * l)
+                .unwrap_or_else(Vec3::zeros);
+        }
+        (x1, (x1 - x0) / dt)
+    }
+
+    /// Seed eq. (9): `X = (1/N) Σ x̂`.
+    fn centre_plain_mean(&self, p: &Particles, slots: &[usize]) -> Vec3 {
+        slots.iter().fold(Vec3::zeros(), |a, &s| a + p.pos[s]) / slots.len() as Real
+    }
+
+    /// `mass-weighted`: `X = Σ m x̂ / M`.
+    fn centre_mass_mean(&self, p: &Particles, slots: &[usize]) -> Vec3 {
+        slots
+            .iter()
+            .zip(&self.mass)
+            .fold(Vec3::zeros(), |a, (&s, &m)| a + p.pos[s] * m)
+            / self.total_mass
+    }
+
+    /// `momentum-centre`: `X = X^t + (Σ m v̂ / M) Δt`.
+    fn centre_momentum(&self, p: &Particles, slots: &[usize], x0: &Vec3, dt: Real) -> Vec3 {
+        x0 + slots
+            .iter()
+            .zip(&self.mass)
+            .fold(Vec3::zeros(), |a, (&s, &m)| a + p.vel[s] * m)
+            / self.total_mass
+            * dt
+    }
+
+    /// The lever arms `x^G` of eq. (10) (linearised: `x^t - X^t`; exact: the reference shape
+    /// turned by `q`) and the weights (plain centre: one mean mass; else each particle's).
+    fn lever_arms_and_weights(&self, x0: &Vec3) -> (Vec<Vec3>, Vec<Real>) {
+        let n = self.ids.len();
+        let m_mean = self.total_mass / n as Real;
+        let r: Vec<Vec3> = match self.variant.rotation {
+            Rotation::Linearised => self.x_start.iter().map(|x| x - x0).collect(),
+            Rotation::Exact => {
+                let rot = quaternion::matrix(&self.orientation);
+                self.r_ref.iter().map(|r| rot * r).collect()
+            }
+        };
+        let w = (0..n)
+            .map(|k| {
+                if self.variant.centre == Centre::PlainMean {
                     m_mean
                 } else {
                     self.mass[k]
                 }
-            };
-            let r: Vec<Vec3> = match v.rotation {
-                Rotation::Linearised => self.x_start.iter().map(|x| x - x0).collect(),
-                Rotation::Exact => {
-                    let rot = quaternion::matrix(&self.orientation);
-                    self.r_ref.iter().map(|r| rot * r).collect()
-                }
-            };
-            let w: Vec<Real> = (0..n).map(weight).collect();
-            let l = (0..n).fold(Vec3::zeros(), |a, k| {
-                a + r[k].cross(&p.vel[slots[k]]) * w[k]
-            });
-            self.angular_momentum = l;
-            if !exact {
-                self.omega = inertia(&r, &w)
-                    .try_inverse()
-                    .map(|inv| inv * l)
-                    .unwrap_or_else(Vec3::zeros);
-            }
-            (x1, (x1 - x0) / dt)
-        };
-        self.velocity = vel;
-        if exact && !self.held {
-            (self.orientation, self.omega) = self.rotate(&self.angular_momentum, dt);
+            })
+            .collect();
+        (r, w)
+    }
+
+    /// Seed eq. (10): `L = Σ w x^G × v̂` (`ω = I_G⁻¹ L` follows).
+    fn angular_momentum(&self, p: &Particles, slots: &[usize], r: &[Vec3], w: &[Real]) -> Vec3 {
+        (0..slots.len()).fold(Vec3::zeros(), |a, k| {
+            a + r[k].cross(&p.vel[slots[k]]) * w[k]
+        })
+    }
+
+    /// Seed eqs. (11)-(12): `x = x^t + (X^{t+Δt} - X^t) + (ω × x^G) Δt`, `v = (x - x^t)/Δt`.
+    fn place_linearised(&self, p: &mut Particles, slots: &[usize], x0: &Vec3, x1: &Vec3, dt: Real) {
+        for (k, &s) in slots.iter().enumerate() {
+            let xk = self.x_start[k] + (x1 - x0) + self.omega.cross(&(self.x_start[k] - x0)) * dt;
+            p.pos[s] = xk;
+            p.vel[s] = (xk - self.x_start[k]) / dt;
         }
+    }
+
+    /// The exact rotations: `x = X + R(q) r_ref`, `v = V + ω × R(q) r_ref`.
+    fn place_exact(&self, p: &mut Particles, slots: &[usize], x1: &Vec3, vel: &Vec3) {
         let rot = quaternion::matrix(&self.orientation);
         for (k, &s) in slots.iter().enumerate() {
-            if exact {
-                let r = rot * self.r_ref[k];
-                p.pos[s] = x1 + r;
-                p.vel[s] = vel + self.omega.cross(&r);
-            } else {
-                // Seed eqs. (11)-(12): x = x^t + (X^{t+Δt} - X^t) + (ω × x^G) Δt; v = (x - x^t)/Δt.
-                let xk =
-                    self.x_start[k] + (x1 - x0) + self.omega.cross(&(self.x_start[k] - x0)) * dt;
-                p.pos[s] = xk;
-                p.vel[s] = (xk - self.x_start[k]) / dt;
-            }
-            if v.density_reset {
-                p.rho[s] = self.pair_density;
-                p.pressure[s] = 0.0;
-            }
+            let r = rot * self.r_ref[k];
+            p.pos[s] = x1 + r;
+            p.vel[s] = vel + self.omega.cross(&r);
         }
-        self.centre = x1;
+    }
+
+    /// `density-reset`: the particles' density back to the reference density they carry, at
+    /// zero pressure.
+    fn reset_density(&self, p: &mut Particles, slots: &[usize]) {
+        for &s in slots {
+            p.rho[s] = self.pair_density;
+            p.pressure[s] = 0.0;
+        }
     }
 }

@@ -60,6 +60,209 @@ fn near_body(x: &Vec3, b: &schema::Body, dx: Real) -> bool {
     (0..3).all(|a| (x[a] - b.center[a]).abs() < 0.5 * (b.size[a] + dx) * (1.0 - 1e-9))
 }
 
+/// The water material's model, if the scene has one.
+fn water_model(s: &Scenario) -> Option<WaterModel> {
+    s.materials.iter().find_map(|m| match m {
+        schema::Material::Water(w) => Some(WaterModel {
+            eos: Tait {
+                rho0: w.density,
+                c0: w.sound_speed,
+                gamma: w.gamma,
+            },
+            alpha: w.viscosity_alpha,
+            beta: w.viscosity_beta,
+            diffusion: w.diffusion,
+            delta: w.diffusion_delta,
+            gradient_correction: w.gradient_correction == schema::GradientCorrection::BonetLok,
+        }),
+        _ => None,
+    })
+}
+
+/// The soil material's model, if the scene has one (artificial stress on by default for a
+/// cohesive soil).
+fn soil_model(s: &Scenario, kernel: &Kernel, dx: Real) -> Option<SoilModel> {
+    s.materials.iter().find_map(|m| match m {
+        schema::Material::Soil(m) => {
+            let dp = DruckerPrager::new(
+                m.young_modulus,
+                m.poisson_ratio,
+                m.friction_angle,
+                m.dilatancy_angle,
+                m.cohesion,
+                m.dp_fit,
+            );
+            Some(SoilModel {
+                rho0: m.density,
+                dp,
+                phi: m.friction_angle.to_radians(),
+                alpha: m.viscosity_alpha,
+                beta: m.viscosity_beta,
+                art_epsilon: m.artificial_stress.unwrap_or(if m.cohesion > 0.0 {
+                    0.5
+                } else {
+                    0.0
+                }),
+                art_exponent: kernel.w(0.0) / kernel.w(dx),
+                wave_speed: dp.wave_speed(m.density),
+                gradient_correction: m.gradient_correction == schema::GradientCorrection::BonetLok,
+            })
+        }
+        _ => None,
+    })
+}
+
+/// The medium particles of every block, at rest, hydrostatic (water) or geostatic (soil) where
+/// the block asks; returns the sites left out because they lie in a body's box.
+fn add_blocks(
+    p: &mut Particles,
+    s: &Scenario,
+    (water, soil): (&Option<WaterModel>, &Option<SoilModel>),
+    domain: &Domain,
+    gravity: Vec3,
+) -> Result<usize, String> {
+    let (dx, dim) = (s.numerics.spacing, s.dimension);
+    let mut medium_left_out = 0;
+    for b in &s.blocks {
+        let mat = s
+            .materials
+            .iter()
+            .position(|m| m.name() == b.material)
+            .ok_or("unknown material")? as u16;
+        let (lo, hi) = (v3(&b.min), v3(&b.max));
+        let top = hi.y;
+        let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic, dim);
+        for x in sites {
+            if s.bodies.iter().any(|body| near_body(&x, body, dx)) {
+                medium_left_out += 1;
+                continue;
+            }
+            let (rho, pressure, stress) = match (water, soil) {
+                (Some(w), _) if b.hydrostatic => {
+                    let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
+                    (w.eos.density(ph), ph, None)
+                }
+                (Some(w), _) => (w.eos.rho0, 0.0, None),
+                (None, Some(sm)) => {
+                    let mut sigma = Mat3::zeros();
+                    if b.geostatic {
+                        let syy = -sm.rho0 * gravity.norm() * (top - x.y);
+                        let k0 = 1.0 - sm.phi.sin();
+                        sigma = Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
+                    }
+                    (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
+                }
+                (None, None) => return Err("a block needs a water or soil material".into()),
+            };
+            let mass = match b.lattice {
+                // Δd³ multiplied in turn, as for every lattice site (`site_mass`).
+                schema::Lattice::Cubic => site_mass(rho, dx, dim),
+                schema::Lattice::Fcc => rho * volume,
+            };
+            p.push(Kind::Medium, mat, u32::MAX, x, rho, mass, pressure);
+            if let Some(sigma) = stress {
+                p.stress.push(sigma);
+            }
+        }
+    }
+    Ok(medium_left_out)
+}
+
+/// The wall particles of every tank, of material `material` and density `rho`; returns each
+/// particle's wall face where soil's Coulomb or free-slip walls need them (else empty).
+fn add_walls(
+    p: &mut Particles,
+    s: &Scenario,
+    soil: bool,
+    domain: &Domain,
+    (material, rho): (u16, Real),
+) -> Vec<WallFace> {
+    let (dx, dim) = (s.numerics.spacing, s.dimension);
+    let normals_needed = soil && s.walls.iter().any(|t| t.slip != Slip::NoSlip);
+    let mut wall_face = Vec::new();
+    for t in &s.walls {
+        let normals = normals_needed.then(|| {
+            wall_face.resize(p.len(), WallFace::NONE);
+            &mut wall_face
+        });
+        add_tank(
+            p,
+            normals,
+            t,
+            domain,
+            dx,
+            material,
+            (rho, site_mass(rho, dx, dim)),
+        );
+    }
+    wall_face
+}
+
+/// The particles of every body, on a lattice of `size / Δd` sites centred on its centre, with
+/// the reference density its coupling gives them (`medium_rho` under the interface coupling),
+/// and each body's initial velocity and angular velocity.
+fn add_bodies(
+    p: &mut Particles,
+    s: &Scenario,
+    material_names: &mut Vec<String>,
+    medium_rho: Real,
+) -> Result<(Bodies, Vec<(Vec3, Vec3)>), String> {
+    let (dx, dim) = (s.numerics.spacing, s.dimension);
+    let mut bodies = Bodies::default();
+    let mut body_motion = Vec::new();
+    for (bi, b) in s.bodies.iter().enumerate() {
+        let mat = material_names.len() as u16;
+        material_names.push(b.name.clone());
+        let n: Vec<usize> = (0..3).map(|a| count(b.size[a], dx).max(1)).collect();
+        let centre = v3(&b.center);
+        let first = p.len() as u32;
+        let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
+        // The reference density of the body's particles in the passes (`Coupling`).
+        let pair_density = match variant.coupling {
+            Coupling::Seed => b.density,
+            Coupling::Interface => medium_rho,
+        };
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let off = Vec3::new(
+                        i as Real + 0.5 - 0.5 * n[0] as Real,
+                        j as Real + 0.5 - 0.5 * n[1] as Real,
+                        k as Real + 0.5 - 0.5 * n[2] as Real,
+                    );
+                    let (x, m) = (centre + off * dx, site_mass(pair_density, dx, dim));
+                    p.push(Kind::Body, mat, bi as u32, x, pair_density, m, 0.0);
+                }
+            }
+        }
+        let ids: Vec<u32> = (first..p.len() as u32).collect();
+        let pos: Vec<Vec3> = ids.iter().map(|&id| p.pos[id as usize]).collect();
+        let mass = vec![site_mass(b.density, dx, dim); ids.len()];
+        let mut body = RigidBody::new(&b.name, variant, (b.density, pair_density), ids, &pos, mass);
+        body.held = b.held;
+        bodies.bodies.push(body);
+        body_motion.push((v3(&b.velocity), v3(&b.angular_velocity)));
+    }
+    Ok((bodies, body_motion))
+}
+
+/// The blocks as built, for the observers.
+fn block_infos(s: &Scenario) -> Vec<BlockInfo> {
+    s.blocks
+        .iter()
+        .map(|b| BlockInfo {
+            name: b.name.clone(),
+            material: s
+                .materials
+                .iter()
+                .position(|m| m.name() == b.material)
+                .unwrap_or(0) as u16,
+            min: v3(&b.min),
+            max: v3(&b.max),
+        })
+        .collect()
+}
+
 fn v3(a: &[f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
@@ -69,8 +272,8 @@ pub fn cell_volume(dx: Real, dim: u8) -> Real {
     site_mass(1.0, dx, dim)
 }
 
-/// The mass of a lattice site of density `rho`: `ρ Δd³` (`ρ Δd²` in a plane), multiplied in
-/// turn as the masses always were (the same bits).
+/// The mass of a lattice site of density `rho`: `ρ Δd³` (`ρ Δd²` in a plane), `ρ` times each
+/// factor in turn.
 fn site_mass(rho: Real, dx: Real, dim: u8) -> Real {
     if dim == 2 {
         rho * dx * dx
@@ -158,174 +361,38 @@ fn lattice_sites(
 }
 
 impl Scene {
+    /// The scene of a validated scenario: its media's models, then the particles of its blocks,
+    /// tanks and bodies, in that order (the particles' ids).
     pub fn build(s: &Scenario) -> Result<Scene, String> {
         let dx = s.numerics.spacing;
         let dim = s.dimension;
-        let h = s.numerics.h_factor * dx;
         let domain = Domain {
             min: v3(&s.domain.min),
             max: v3(&s.domain.max),
             periodic: s.domain.periodic,
         };
         let gravity = v3(&s.gravity);
-        let water = s.materials.iter().find_map(|m| match m {
-            schema::Material::Water(w) => Some(WaterModel {
-                eos: Tait {
-                    rho0: w.density,
-                    c0: w.sound_speed,
-                    gamma: w.gamma,
-                },
-                alpha: w.viscosity_alpha,
-                beta: w.viscosity_beta,
-                diffusion: w.diffusion,
-                delta: w.diffusion_delta,
-                gradient_correction: w.gradient_correction == schema::GradientCorrection::BonetLok,
-            }),
-            _ => None,
-        });
-        let kernel = Kernel::new(s.numerics.kernel, h, s.dimension);
-        let soil = s.materials.iter().find_map(|m| match m {
-            schema::Material::Soil(m) => {
-                let dp = DruckerPrager::new(
-                    m.young_modulus,
-                    m.poisson_ratio,
-                    m.friction_angle,
-                    m.dilatancy_angle,
-                    m.cohesion,
-                    m.dp_fit,
-                );
-                Some(SoilModel {
-                    rho0: m.density,
-                    dp,
-                    phi: m.friction_angle.to_radians(),
-                    alpha: m.viscosity_alpha,
-                    beta: m.viscosity_beta,
-                    art_epsilon: m.artificial_stress.unwrap_or(if m.cohesion > 0.0 {
-                        0.5
-                    } else {
-                        0.0
-                    }),
-                    art_exponent: kernel.w(0.0) / kernel.w(dx),
-                    wave_speed: dp.wave_speed(m.density),
-                    gradient_correction: m.gradient_correction
-                        == schema::GradientCorrection::BonetLok,
-                })
-            }
-            _ => None,
-        });
+        let kernel = Kernel::new(s.numerics.kernel, s.numerics.h_factor * dx, s.dimension);
+        let water = water_model(s);
+        let soil = soil_model(s, &kernel, dx);
         let mut material_names: Vec<String> =
             s.materials.iter().map(|m| m.name().to_string()).collect();
         let wall_material = material_names.len() as u16;
         material_names.push("wall".into());
         let mut p = Particles::default();
-        let mut medium_left_out = 0;
-        for b in &s.blocks {
-            let mat = s
-                .materials
-                .iter()
-                .position(|m| m.name() == b.material)
-                .ok_or("unknown material")? as u16;
-            let (lo, hi) = (v3(&b.min), v3(&b.max));
-            let top = hi.y;
-            let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic, dim);
-            for x in sites {
-                if s.bodies.iter().any(|body| near_body(&x, body, dx)) {
-                    medium_left_out += 1;
-                    continue;
-                }
-                let (rho, pressure, stress) = match (&water, &soil) {
-                    (Some(w), _) if b.hydrostatic => {
-                        let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
-                        (w.eos.density(ph), ph, None)
-                    }
-                    (Some(w), _) => (w.eos.rho0, 0.0, None),
-                    (None, Some(sm)) => {
-                        let mut sigma = Mat3::zeros();
-                        if b.geostatic {
-                            let syy = -sm.rho0 * gravity.norm() * (top - x.y);
-                            let k0 = 1.0 - sm.phi.sin();
-                            sigma = Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy));
-                        }
-                        (sm.rho0, -sigma.trace() / 3.0, Some(sigma))
-                    }
-                    (None, None) => return Err("a block needs a water or soil material".into()),
-                };
-                let mass = match b.lattice {
-                    // Δd³ multiplied in turn, as cubic blocks always were (same bits).
-                    schema::Lattice::Cubic => site_mass(rho, dx, dim),
-                    schema::Lattice::Fcc => rho * volume,
-                };
-                p.push(Kind::Medium, mat, u32::MAX, x, rho, mass, pressure);
-                if let Some(sigma) = stress {
-                    p.stress.push(sigma);
-                }
-            }
-        }
+        let medium_left_out = add_blocks(&mut p, s, (&water, &soil), &domain, gravity)?;
         let wall_rho = water
             .map(|w| w.eos.rho0)
             .or(soil.map(|s| s.rho0))
             .unwrap_or(1000.0);
-        // Wall faces for soil's Coulomb and free-slip walls only (the others never read them).
-        let normals_needed = soil.is_some() && s.walls.iter().any(|t| t.slip != Slip::NoSlip);
-        let mut wall_face = Vec::new();
-        for t in &s.walls {
-            let normals = normals_needed.then(|| {
-                wall_face.resize(p.len(), WallFace::NONE);
-                &mut wall_face
-            });
-            add_tank(
-                &mut p,
-                normals,
-                t,
-                &domain,
-                dx,
-                wall_material,
-                (wall_rho, site_mass(wall_rho, dx, dim)),
-            );
-        }
-        let mut bodies = Bodies::default();
-        let mut body_motion = Vec::new();
-        for (bi, b) in s.bodies.iter().enumerate() {
-            let mat = material_names.len() as u16;
-            material_names.push(b.name.clone());
-            let n: Vec<usize> = (0..3).map(|a| count(b.size[a], dx).max(1)).collect();
-            let centre = v3(&b.center);
-            let first = p.len() as u32;
-            let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
-            // The reference density of the body's particles in the passes (`Coupling`).
-            let pair_density = match variant.coupling {
-                Coupling::Seed => b.density,
-                Coupling::Interface => wall_rho,
-            };
-            for k in 0..n[2] {
-                for j in 0..n[1] {
-                    for i in 0..n[0] {
-                        let off = Vec3::new(
-                            i as Real + 0.5 - 0.5 * n[0] as Real,
-                            j as Real + 0.5 - 0.5 * n[1] as Real,
-                            k as Real + 0.5 - 0.5 * n[2] as Real,
-                        );
-                        p.push(
-                            Kind::Body,
-                            mat,
-                            bi as u32,
-                            centre + off * dx,
-                            pair_density,
-                            site_mass(pair_density, dx, dim),
-                            0.0,
-                        );
-                    }
-                }
-            }
-            let ids: Vec<u32> = (first..p.len() as u32).collect();
-            let pos: Vec<Vec3> = ids.iter().map(|&id| p.pos[id as usize]).collect();
-            let mass = vec![site_mass(b.density, dx, dim); ids.len()];
-            let mut body =
-                RigidBody::new(&b.name, variant, (b.density, pair_density), ids, &pos, mass);
-            body.held = b.held;
-            bodies.bodies.push(body);
-            body_motion.push((v3(&b.velocity), v3(&b.angular_velocity)));
-        }
+        let wall_face = add_walls(
+            &mut p,
+            s,
+            soil.is_some(),
+            &domain,
+            (wall_material, wall_rho),
+        );
+        let (bodies, body_motion) = add_bodies(&mut p, s, &mut material_names, wall_rho)?;
         if soil.is_some() {
             p.stress.resize(p.len(), Mat3::zeros());
         }
@@ -339,20 +406,6 @@ impl Scene {
             .and_then(|t| t.friction_angle)
             .filter(|_| slip == Slip::Coulomb)
             .map(|d| d.to_radians().tan());
-        let blocks = s
-            .blocks
-            .iter()
-            .map(|b| BlockInfo {
-                name: b.name.clone(),
-                material: s
-                    .materials
-                    .iter()
-                    .position(|m| m.name() == b.material)
-                    .unwrap_or(0) as u16,
-                min: v3(&b.min),
-                max: v3(&b.max),
-            })
-            .collect();
         Ok(Scene {
             name: s.name.clone(),
             dimension: dim,
@@ -367,7 +420,7 @@ impl Scene {
             wall_friction,
             wall_face,
             material_names,
-            blocks,
+            blocks: block_infos(s),
             bodies,
             body_motion,
             medium_left_out,

@@ -220,138 +220,16 @@ impl Scenario {
         Ok(())
     }
 
+    /// The domain, blocks, tanks and bodies: inside the domain and each other as the builder
+    /// needs them, and a scene of at most 5e7 particles.
     fn validate_geometry(&self) -> Result<(), String> {
-        let d = &self.domain;
-        let dx = self.numerics.spacing;
-        // Neighbour cells are at least half a kernel support (h) wide.
-        let cells: f64 = (0..3)
-            .map(|a| ((d.max[a] - d.min[a]) / (self.numerics.h_factor * dx)).max(1.0))
-            .product();
-        if cells > MAX_CELLS as f64 {
-            return Err(format!(
-                "key `domain` = {:?}..{:?}: needs about {cells:.3e} neighbour cells at numerics.spacing = {dx} m (limit {MAX_CELLS}); shrink the domain or enlarge the spacing",
-                d.min, d.max
-            ));
-        }
+        self.validate_cells()?;
         let mut estimate = 0.0;
-        for (k, b) in self.blocks.iter().enumerate() {
-            let key = format!("blocks[{k}]");
-            ordered_box(&key, &b.min, &b.max)?;
-            if !self.materials.iter().any(|m| m.name() == b.material) {
-                return Err(format!(
-                    "key `{key}.material` = \"{}\": no material of that name",
-                    b.material
-                ));
-            }
-            for a in 0..3 {
-                if b.min[a] < d.min[a] - 1e-9 || b.max[a] > d.max[a] + 1e-9 {
-                    return Err(format!(
-                        "key `{key}` = {:?}..{:?}: outside the domain {:?}..{:?} along {}",
-                        b.min, b.max, d.min, d.max, AXES[a]
-                    ));
-                }
-            }
-            for (o, other) in self.blocks[..k].iter().enumerate() {
-                if (0..3).all(|a| b.min[a] < other.max[a] - 1e-9 && other.min[a] < b.max[a] - 1e-9)
-                {
-                    return Err(format!(
-                        "key `{key}` = {:?}..{:?}: overlaps blocks[{o}] (\"{}\")",
-                        b.min, b.max, other.name
-                    ));
-                }
-            }
-            if !self.walls.is_empty() {
-                // Inside the box spanned by the tanks (a scene may build its walls from several).
-                let lo = |a: usize| {
-                    self.walls
-                        .iter()
-                        .map(|t| t.min[a])
-                        .fold(f64::INFINITY, f64::min)
-                };
-                let hi = |a: usize| {
-                    self.walls
-                        .iter()
-                        .map(|t| t.max[a])
-                        .fold(f64::NEG_INFINITY, f64::max)
-                };
-                let inside_a_tank = (0..3).all(|a| {
-                    d.periodic[a] || (b.min[a] >= lo(a) - 1e-9 && b.max[a] <= hi(a) + 1e-9)
-                });
-                if !inside_a_tank {
-                    return Err(format!(
-                        "key `{key}` = {:?}..{:?}: not inside the tanks of `walls`",
-                        b.min, b.max
-                    ));
-                }
-            }
-            estimate += (0..3).map(|a| (b.max[a] - b.min[a]) / dx).product::<f64>();
+        for k in 0..self.blocks.len() {
+            estimate += self.validate_block(k)?;
         }
-        let soil = self
-            .materials
-            .iter()
-            .any(|m| matches!(m, Material::Soil(_)));
-        for (k, t) in self.walls.iter().enumerate() {
-            let key = format!("walls[{k}]");
-            ordered_box(&key, &t.min, &t.max)?;
-            if t.layers == 0 {
-                return Err(format!("key `{key}.layers` = 0: must be at least 1"));
-            }
-            match (t.slip, t.friction_angle) {
-                (Slip::Coulomb, None) => {
-                    return Err(format!(
-                        "key `{key}.friction_angle`: missing, `slip = \"coulomb\"` needs the wall friction angle (degrees)"
-                    ))
-                }
-                (Slip::Coulomb, Some(d)) if !(d.is_finite() && (0.0..90.0).contains(&d)) => {
-                    return Err(format!(
-                        "key `{key}.friction_angle` = {d}: must be from 0 to below 90 degrees"
-                    ))
-                }
-                (Slip::Coulomb, Some(_)) if !soil => {
-                    return Err(format!(
-                        "key `{key}.slip` = \"coulomb\": Coulomb walls are for soil scenes"
-                    ))
-                }
-                _ => {}
-            }
-            for f in &t.open {
-                if !["-x", "+x", "-y", "+y", "-z", "+z"].contains(&f.as_str()) {
-                    return Err(format!(
-                        "key `{key}.open` = \"{f}\": faces are -x, +x, -y, +y, -z, +z"
-                    ));
-                }
-            }
-            let pad = t.layers as f64 * dx;
-            let faces = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
-            for a in 0..3 {
-                let open = |f: &str| t.open.iter().any(|o| o == f);
-                let lo = if open(faces[a][0]) {
-                    t.min[a]
-                } else {
-                    t.min[a] - pad
-                };
-                let hi = if open(faces[a][1]) {
-                    t.max[a]
-                } else {
-                    t.max[a] + pad
-                };
-                if !d.periodic[a] && (lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9) {
-                    return Err(format!(
-                        "key `{key}` = {:?}..{:?}: the tank with its {} wall layers leaves the domain along {}",
-                        t.min, t.max, t.layers, AXES[a]
-                    ));
-                }
-            }
-            // Along a periodic axis a tank spans the whole domain.
-            estimate += (0..3)
-                .map(|a| {
-                    if d.periodic[a] {
-                        (d.max[a] - d.min[a]) / dx
-                    } else {
-                        (t.max[a] - t.min[a] + 2.0 * pad) / dx
-                    }
-                })
-                .product::<f64>();
+        for k in 0..self.walls.len() {
+            estimate += self.validate_tank(k)?;
         }
         if self
             .walls
@@ -363,67 +241,215 @@ impl Scenario {
                     .into(),
             );
         }
+        let dx = self.numerics.spacing;
         if estimate > 5.0e7 {
             return Err(format!("key `numerics.spacing` = {dx}: the scene would have about {estimate:.0} particles (limit 5e7)"));
         }
-        for (k, b) in self.bodies.iter().enumerate() {
-            let key = format!("bodies[{k}]");
-            finite3(&format!("{key}.center"), &b.center)?;
-            finite3(&format!("{key}.velocity"), &b.velocity)?;
-            finite3(&format!("{key}.angular_velocity"), &b.angular_velocity)?;
-            if b.held && (b.velocity != [0.0; 3] || b.angular_velocity != [0.0; 3]) {
-                return Err(format!(
-                    "key `{key}.held` = true: a held body cannot have an initial velocity or angular velocity"
-                ));
-            }
-            positive(&format!("{key}.density"), b.density)?;
-            for a in 0..3 {
-                positive(&format!("{key}.size"), b.size[a])?;
-                if b.size[a] < dx * (1.0 - 1e-9) {
-                    return Err(format!(
-                        "key `{key}.size` = {:?}: smaller than numerics.spacing ({dx} m) along {}",
-                        b.size, AXES[a]
-                    ));
-                }
-                let (lo, hi) = (b.center[a] - 0.5 * b.size[a], b.center[a] + 0.5 * b.size[a]);
-                if lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9 {
-                    return Err(format!(
-                        "key `{key}.center` = {:?}: the body leaves the domain along {}",
-                        b.center, AXES[a]
-                    ));
-                }
-            }
-            if crate::rigid::Variant::by_name(&b.variant).is_none() {
-                return Err(format!(
-                    "key `{key}.variant` = \"{}\": unknown (known: {})",
-                    b.variant,
-                    crate::rigid::Variant::names().join(", ")
-                ));
-            }
-            if self.bodies[..k].iter().any(|o| o.name == b.name) {
-                return Err(format!("key `{key}.name` = \"{}\": used twice", b.name));
-            }
-            if let Some([t0, t1]) = b.drift_window {
-                if !(t0.is_finite() && t1.is_finite() && t0 >= 0.0 && t1 > t0) {
-                    return Err(format!(
-                        "key `{key}.drift_window` = [{t0}, {t1}]: must be 0 <= start < end"
-                    ));
-                }
-            }
-            // A body inside a block takes the medium's place (`scenario::build`); inside a wall
-            // it cannot.
-            let dx = self.numerics.spacing;
-            for (t, tank) in self.walls.iter().enumerate() {
-                if let Some(face) = body_in_wall(b, tank, &self.domain, dx) {
-                    return Err(format!(
-                        "key `{key}.center` = {:?}: the body \"{}\" overlaps the {face} wall of walls[{t}]",
-                        b.center, b.name
-                    ));
-                }
-            }
+        for k in 0..self.bodies.len() {
+            self.validate_body(k)?;
         }
         if self.blocks.is_empty() && self.bodies.is_empty() {
             return Err("key `blocks`: the scene has no medium particles and no body".into());
+        }
+        Ok(())
+    }
+
+    /// Neighbour cells are at least half a kernel support (h) wide: at most [`MAX_CELLS`].
+    fn validate_cells(&self) -> Result<(), String> {
+        let d = &self.domain;
+        let dx = self.numerics.spacing;
+        let cells: f64 = (0..3)
+            .map(|a| ((d.max[a] - d.min[a]) / (self.numerics.h_factor * dx)).max(1.0))
+            .product();
+        if cells > MAX_CELLS as f64 {
+            return Err(format!(
+                "key `domain` = {:?}..{:?}: needs about {cells:.3e} neighbour cells at numerics.spacing = {dx} m (limit {MAX_CELLS}); shrink the domain or enlarge the spacing",
+                d.min, d.max
+            ));
+        }
+        Ok(())
+    }
+
+    /// Block `k`: a box of a known material inside the domain and the tanks, overlapping no
+    /// earlier block; returns its particle count's estimate.
+    fn validate_block(&self, k: usize) -> Result<f64, String> {
+        let (d, dx, b) = (&self.domain, self.numerics.spacing, &self.blocks[k]);
+        let key = format!("blocks[{k}]");
+        ordered_box(&key, &b.min, &b.max)?;
+        if !self.materials.iter().any(|m| m.name() == b.material) {
+            return Err(format!(
+                "key `{key}.material` = \"{}\": no material of that name",
+                b.material
+            ));
+        }
+        for a in 0..3 {
+            if b.min[a] < d.min[a] - 1e-9 || b.max[a] > d.max[a] + 1e-9 {
+                return Err(format!(
+                    "key `{key}` = {:?}..{:?}: outside the domain {:?}..{:?} along {}",
+                    b.min, b.max, d.min, d.max, AXES[a]
+                ));
+            }
+        }
+        for (o, other) in self.blocks[..k].iter().enumerate() {
+            if (0..3).all(|a| b.min[a] < other.max[a] - 1e-9 && other.min[a] < b.max[a] - 1e-9) {
+                return Err(format!(
+                    "key `{key}` = {:?}..{:?}: overlaps blocks[{o}] (\"{}\")",
+                    b.min, b.max, other.name
+                ));
+            }
+        }
+        if !self.walls.is_empty() {
+            // Inside the box spanned by the tanks (a scene may build its walls from several).
+            let lo = |a: usize| {
+                self.walls
+                    .iter()
+                    .map(|t| t.min[a])
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let hi = |a: usize| {
+                self.walls
+                    .iter()
+                    .map(|t| t.max[a])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            let inside_a_tank = (0..3)
+                .all(|a| d.periodic[a] || (b.min[a] >= lo(a) - 1e-9 && b.max[a] <= hi(a) + 1e-9));
+            if !inside_a_tank {
+                return Err(format!(
+                    "key `{key}` = {:?}..{:?}: not inside the tanks of `walls`",
+                    b.min, b.max
+                ));
+            }
+        }
+        Ok((0..3).map(|a| (b.max[a] - b.min[a]) / dx).product::<f64>())
+    }
+
+    /// Tank `k`: its layers, slip and open faces, and its walls inside the domain; returns its
+    /// particle count's estimate.
+    fn validate_tank(&self, k: usize) -> Result<f64, String> {
+        let (d, dx, t) = (&self.domain, self.numerics.spacing, &self.walls[k]);
+        let key = format!("walls[{k}]");
+        ordered_box(&key, &t.min, &t.max)?;
+        if t.layers == 0 {
+            return Err(format!("key `{key}.layers` = 0: must be at least 1"));
+        }
+        self.validate_slip(&key, t)?;
+        for f in &t.open {
+            if !["-x", "+x", "-y", "+y", "-z", "+z"].contains(&f.as_str()) {
+                return Err(format!(
+                    "key `{key}.open` = \"{f}\": faces are -x, +x, -y, +y, -z, +z"
+                ));
+            }
+        }
+        let pad = t.layers as f64 * dx;
+        let faces = [["-x", "+x"], ["-y", "+y"], ["-z", "+z"]];
+        for a in 0..3 {
+            let open = |f: &str| t.open.iter().any(|o| o == f);
+            let lo = if open(faces[a][0]) {
+                t.min[a]
+            } else {
+                t.min[a] - pad
+            };
+            let hi = if open(faces[a][1]) {
+                t.max[a]
+            } else {
+                t.max[a] + pad
+            };
+            if !d.periodic[a] && (lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9) {
+                return Err(format!(
+                    "key `{key}` = {:?}..{:?}: the tank with its {} wall layers leaves the domain along {}",
+                    t.min, t.max, t.layers, AXES[a]
+                ));
+            }
+        }
+        // Along a periodic axis a tank spans the whole domain.
+        Ok((0..3)
+            .map(|a| {
+                if d.periodic[a] {
+                    (d.max[a] - d.min[a]) / dx
+                } else {
+                    (t.max[a] - t.min[a] + 2.0 * pad) / dx
+                }
+            })
+            .product::<f64>())
+    }
+
+    /// A Coulomb tank needs a friction angle from 0 to below 90 degrees, and soil.
+    fn validate_slip(&self, key: &str, t: &super::schema::Tank) -> Result<(), String> {
+        let soil = self
+            .materials
+            .iter()
+            .any(|m| matches!(m, Material::Soil(_)));
+        match (t.slip, t.friction_angle) {
+            (Slip::Coulomb, None) => Err(format!(
+                "key `{key}.friction_angle`: missing, `slip = \"coulomb\"` needs the wall friction angle (degrees)"
+            )),
+            (Slip::Coulomb, Some(d)) if !(d.is_finite() && (0.0..90.0).contains(&d)) => Err(
+                format!("key `{key}.friction_angle` = {d}: must be from 0 to below 90 degrees"),
+            ),
+            (Slip::Coulomb, Some(_)) if !soil => Err(format!(
+                "key `{key}.slip` = \"coulomb\": Coulomb walls are for soil scenes"
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Body `k`: finite, not both held and moving, at least a spacing across, inside the
+    /// domain and out of every wall, of a known variant and a name of its own.
+    fn validate_body(&self, k: usize) -> Result<(), String> {
+        let (d, dx, b) = (&self.domain, self.numerics.spacing, &self.bodies[k]);
+        let key = format!("bodies[{k}]");
+        finite3(&format!("{key}.center"), &b.center)?;
+        finite3(&format!("{key}.velocity"), &b.velocity)?;
+        finite3(&format!("{key}.angular_velocity"), &b.angular_velocity)?;
+        if b.held && (b.velocity != [0.0; 3] || b.angular_velocity != [0.0; 3]) {
+            return Err(format!(
+                "key `{key}.held` = true: a held body cannot have an initial velocity or angular velocity"
+            ));
+        }
+        positive(&format!("{key}.density"), b.density)?;
+        for a in 0..3 {
+            positive(&format!("{key}.size"), b.size[a])?;
+            if b.size[a] < dx * (1.0 - 1e-9) {
+                return Err(format!(
+                    "key `{key}.size` = {:?}: smaller than numerics.spacing ({dx} m) along {}",
+                    b.size, AXES[a]
+                ));
+            }
+            let (lo, hi) = (b.center[a] - 0.5 * b.size[a], b.center[a] + 0.5 * b.size[a]);
+            if lo < d.min[a] - 1e-9 || hi > d.max[a] + 1e-9 {
+                return Err(format!(
+                    "key `{key}.center` = {:?}: the body leaves the domain along {}",
+                    b.center, AXES[a]
+                ));
+            }
+        }
+        if crate::rigid::Variant::by_name(&b.variant).is_none() {
+            return Err(format!(
+                "key `{key}.variant` = \"{}\": unknown (known: {})",
+                b.variant,
+                crate::rigid::Variant::names().join(", ")
+            ));
+        }
+        if self.bodies[..k].iter().any(|o| o.name == b.name) {
+            return Err(format!("key `{key}.name` = \"{}\": used twice", b.name));
+        }
+        if let Some([t0, t1]) = b.drift_window {
+            if !(t0.is_finite() && t1.is_finite() && t0 >= 0.0 && t1 > t0) {
+                return Err(format!(
+                    "key `{key}.drift_window` = [{t0}, {t1}]: must be 0 <= start < end"
+                ));
+            }
+        }
+        // A body inside a block takes the medium's place (`scenario::build`); inside a wall it
+        // cannot.
+        for (t, tank) in self.walls.iter().enumerate() {
+            if let Some(face) = body_in_wall(b, tank, &self.domain, dx) {
+                return Err(format!(
+                    "key `{key}.center` = {:?}: the body \"{}\" overlaps the {face} wall of walls[{t}]",
+                    b.center, b.name
+                ));
+            }
         }
         Ok(())
     }

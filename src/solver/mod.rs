@@ -1,87 +1,37 @@
-//! The time loop's engine. One step runs these stages, in order (symplectic Euler: kick, drift,
-//! then the density with the *new* velocity; the density advanced with the old velocity would
-//! integrate the density-velocity acoustic oscillation by forward Euler, which makes a
-//! hydrostatic column blow up):
-//! 1. time step from the CFL condition (velocities, sound speed, last step's accelerations);
-//! 2. sort particles by cell (counting sort) and rebuild the cell list and the Verlet lists,
-//!    only when the lists stop holding (`neighbors::verlet_list`);
-//! 3. walls (only if the scene has walls): Adami et al. (2012) pressure (water) or stress
-//!    (soil) and ghost velocity of every wall particle, gathered from the medium; then the
-//!    medium's state extrapolated onto the particles of interface-coupled bodies (`interface`);
-//! 4. force pass: momentum of every medium and body particle; kick `v += a dt`, drift `x += v dt`
-//!    (the body particles' `x̂, v̂` of the seed's PMS);
-//! 5. rigid bodies whose variant corrects before the continuity pass (`rigid-continuity`);
-//!    then water scenes check their lists again for the moved positions, and sort and rebuild
-//!    them if needed (the accelerations are reordered with the particles for stage 7);
-//! 6. continuity pass with the new velocities: `Dρ/Dt` (and for soil the velocity gradient and
-//!    the Drucker-Prager stress rate); `ρ += Dρ/Dt dt`, `σ += dσ/dt dt` returned to the yield
-//!    surface; pressure;
-//! 7. the other rigid bodies: the rigid motion of their PMS variant (`rigid`), seed eqs. 9-12;
-//! 8. medium particles that left the domain are excluded if the scene says so
-//!    (`numerics.lost_particles`); blow-up checks (NaN, runaway speed, a particle out of the
-//!    domain; and, before the step, a CFL step below [`DT_FLOOR`] of the run's first step).
+//! The time loop's engine: a scene in motion, as its state (the scene's particles and bodies
+//! and the [`Clock`]), its neighbourhood (`neighbors::Neighbourhood`), and a pipeline of stages
+//! chosen once from the scene (`pipeline`). One step is symplectic Euler: kick, drift, then the
+//! density with the *new* velocity (the density advanced with the old velocity would integrate
+//! the density-velocity acoustic oscillation by forward Euler, which makes a hydrostatic column
+//! blow up). The stages, in order, are [`pipeline::Stage::ALL`] (`docs/method.md`, "The step").
 //!
-//! The medium's physics (water or soil) is chosen once per step, not per pair. Stages gather
-//! from neighbours and write only their own particle, so the result is bit-for-bit the same on
-//! any number of threads. Only this module and `parallel` use threads (the cell list's sort
-//! and the Verlet lists' build and check go through `parallel`).
+//! Stages gather from neighbours and write only their own particle, so the result is bit for
+//! bit the same on any number of threads. The parallel loops go through `crate::parallel`.
 
-mod interface;
-mod passes;
+mod coupling;
+mod integrate;
+pub mod pipeline;
+mod soil;
 pub mod timestep;
+mod walls;
+mod water;
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::{CellList, Neighbors, VerletLists};
-use crate::parallel::{par_for, par_max, par_min};
+use crate::neighbors::{Neighbors, Neighbourhood, VerletLists};
+use crate::parallel::{par_max, par_min};
 use crate::particles::Kind;
-use crate::physics::fluid_rates::{ContinuityIn, MomentumIn};
 use crate::physics::models::{SoilModel, WaterModel};
 use crate::physics::pair_passes::PairPasses;
-use crate::scenario::schema::LostParticles;
+use crate::scenario::schema::{LostParticles, Numerics, Scenario};
 use crate::scenario::Scene;
-use passes::WallState;
+use coupling::BodyCoupling;
+use pipeline::{MediumPasses, Needs, Pipeline, Stage};
 pub use timestep::BlowUp;
-
-/// Skin of the water's Verlet lists, as a fraction of the kernel support (rebuilt once the
-/// particles' displacements span more than it, `neighbors::verlet_list`). Against 0.1, with
-/// the lists grouped by distance: 10-15 % faster steps in alternating runs of the bench's
-/// 200k dam break, 5 % fewer instructions and 16 % fewer mispredicted branches (cachegrind,
-/// 20k, 40 steps); 0.2 was no faster than 0.15.
-const SKIN: Real = 0.15;
-
-/// The Verlet skin of a water scene: [`SKIN`] of the support, narrowed so that every periodic
-/// axis still holds the 5 cells of `(support + skin) / 2` that a scan across it needs (a slab
-/// 8 spacings thick at `h = 1.5 Δd` is 2.67 supports: skin 0.067 support there, lists rebuilt
-/// more often, results the same). An axis shorter than 2.5 supports gets no skin, and the cell
-/// list refuses it.
-fn list_skin(domain: &crate::neighbors::Domain, support: Real) -> Real {
-    let len = domain.length();
-    (0..3)
-        .filter(|&a| domain.periodic[a])
-        // 5 cells of `reach / 2` fit in `len / 2.5`; a hair less, so that the cell count,
-        // `floor(len / (reach / 2))`, does not round down to 4.
-        .map(|a| len[a] / 2.5 * (1.0 - 1e-9) - support)
-        .fold(SKIN * support, Real::min)
-        .max(0.0)
-}
 
 /// A run stops (exit 3) when its CFL step falls below this fraction of its first step: a step
 /// that small means a particle's sound speed or acceleration ran away, and the run would take
 /// a thousand times longer than planned without saying why.
 pub const DT_FLOOR: Real = 1e-3;
-
-/// A stage of the step that the benchmarks time on its own.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    /// Stage 2: counting sort and cell list (and a water scene's Verlet lists).
-    Sort,
-    /// Stage 3: wall pressure (or stress) from the medium.
-    Walls,
-    /// Stage 4's pass: accelerations.
-    Force,
-    /// Stage 6's pass: density rate (and the soil's stress, over a zero step).
-    Continuity,
-}
 
 /// The medium of a scene, and so the physics of its passes.
 #[derive(Clone, Copy, Debug)]
@@ -102,110 +52,116 @@ pub struct Excluded {
     pub speed: Real,
 }
 
-/// What of a solver changes from step to step, besides the particles and the bodies (the
-/// scratch arrays are recomputed by every step before they are read).
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct SolverState {
-    pub time: Real,
-    pub steps: u64,
-    pub interactions: u64,
-    pub last_dt: Real,
-    pub amax: Real,
-    /// Builds of the neighbour lists so far.
-    pub rebuilds: u64,
-    /// Positions the water's Verlet lists were last built from, in the particles' order
-    /// (empty for soil): a resumed run rebuilds the same lists from them.
-    pub list_origin: Vec<Vec3>,
-    pub first_dt: Real,
-}
-
-/// A scene in motion.
-pub struct Solver {
-    pub scene: Scene,
-    pub medium: Medium,
-    cells: CellList,
-    /// Verlet lists, rebuilt (with a sort) only when they stop holding.
-    lists: VerletLists,
-    /// Builds of the neighbour lists (sorts) so far.
-    pub rebuilds: u64,
+/// The run's clock and counters: what of a solver changes from step to step besides the
+/// particles and the bodies.
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+pub struct Clock {
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
     pub steps: u64,
     /// Pairs inside the kernel support visited by the force pass, summed over all steps.
     pub interactions: u64,
+    /// The last CFL time step (s), before a step is shortened to land on an output time.
+    pub last_dt: Real,
+    /// Largest medium acceleration of the last force pass (m/s²).
+    pub amax: Real,
+    /// Builds of the neighbour lists (sorts) so far.
+    pub rebuilds: u64,
+    /// The CFL step of the run's first step (s): the reference of [`DT_FLOOR`].
+    pub first_dt: Real,
+}
+
+/// What a checkpoint keeps of a solver besides its particles and bodies.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct SolverState {
+    pub clock: Clock,
+    /// Positions the Verlet lists were last built from, in the particles' order: a resumed run
+    /// rebuilds the same lists from them.
+    pub list_origin: Vec<Vec3>,
+}
+
+/// The numerics of a run, from the scenario's `[numerics]`.
+#[derive(Clone, Copy, Debug)]
+pub struct SolverConfig {
+    pub medium: Medium,
     /// CFL number (-).
     pub cfl: Real,
     /// Runaway-speed limit (m/s).
     pub max_speed: Real,
-    /// The last CFL time step (s), before a step is shortened to land on an output time.
-    pub last_dt: Real,
     /// Dynamic relaxation: until this time (s) velocities are damped, `v ← v exp(-20 dt / T)`,
     /// to remove a start-up transient before anything is measured. 0: off.
     pub relaxation_time: Real,
     /// A medium particle leaving the domain: a blow-up, or excluded (`Kind::Lost`).
     pub lost_particles: LostParticles,
-    /// The particles excluded by this solver's steps, in the order they left (not kept in
-    /// checkpoints: their kind is).
-    pub excluded: Vec<Excluded>,
-    /// Largest medium acceleration of the last force pass (m/s²).
-    amax: Real,
+}
+
+/// The per-particle arrays a step computes before it reads them.
+#[derive(Default)]
+pub(crate) struct Scratch {
     /// Accelerations of the last force pass (m/s²), in the current particle order.
-    pub acc: Vec<Vec3>,
+    acc: Vec<Vec3>,
+    /// The accelerations reordered by a sort in mid-step.
+    acc_sorted: Vec<Vec3>,
     /// In-support neighbours of each particle in the last force pass.
     pairs: Vec<u32>,
     /// Velocity a neighbour shows the viscosity: its own, or a wall's Adami ghost velocity.
     visc_vel: Vec<Vec3>,
-    /// What the water passes read of each particle, packed by the solver before each pass
-    /// (`physics::fluid_rates`; empty for soil).
-    momentum_in: Vec<MomentumIn>,
-    continuity_in: Vec<ContinuityIn>,
-    /// The pair passes' implementation: scalar, or four neighbours at a time with AVX2
-    /// (`physics::pair_passes`) on a CPU that has it, with the cubic spline.
-    passes: PairPasses,
-    /// What the soil passes read of each particle in their fast form
-    /// (`physics::soil::rates_packed`; empty for water).
-    soil_momentum_in: Vec<crate::physics::soil::rates_packed::SoilMomentumIn>,
-    soil_continuity_in: Vec<crate::physics::soil::rates_packed::SoilContinuityIn>,
-    /// Run the soil passes in their reference form (`physics::soil::rates`), for the tests.
-    pub soil_reference: bool,
-    art: Vec<Mat3>,
-    /// Bonet & Lok gradient correction matrix of each particle (scenes that ask for it).
-    correction: Vec<Mat3>,
     /// Rate of density change Dρ/Dt of each particle in this step (kg/m³/s).
     drho: Vec<Real>,
-    /// Scratch of the in-place reorder, and of the accelerations reordered by a sort mid-step.
-    sort_done: Vec<bool>,
-    acc_sorted: Vec<Vec3>,
-    /// Slots of the wall particles after the last sort, and what the wall stage gives them.
-    wall_slots: Vec<u32>,
-    wall_state: Vec<WallState>,
-    /// `medium_before[k]`: medium and body particles among the first `k` sorted slots.
-    medium_before: Vec<u32>,
-    has_walls: bool,
-    /// Slot of each particle id after the last sort.
-    slot: Vec<usize>,
-    /// Equation of state of each body's particles (water scenes): Tait with the reference
-    /// density the body's particles carry (`RigidBody::pair_density`).
-    body_eos: Vec<crate::physics::eos::Tait>,
-    /// Per body: whether it is interface-coupled; the slots of those bodies' particles after
-    /// the last sort, what the medium sees of them (stage 3b), and the force pass's scratch.
-    iface_body: Vec<bool>,
-    iface_slots: Vec<u32>,
-    iface_state: Vec<interface::InterfaceState>,
-    iface_own: Vec<(Vec3, u32)>,
-    /// The CFL step of the run's first step (s): the reference of [`DT_FLOOR`].
-    first_dt: Real,
+    /// Bonet & Lok gradient correction matrix of each particle (scenes that ask for it).
+    correction: Vec<Mat3>,
+    wall_state: Vec<walls::WallState>,
+}
+
+/// A scene in motion.
+pub struct Solver {
+    /// The scene: its particles and bodies move, the rest is fixed.
+    pub scene: Scene,
+    pub config: SolverConfig,
+    pub clock: Clock,
+    /// The particles excluded by this solver's steps, in the order they left (not kept in
+    /// checkpoints: their kind is).
+    pub excluded: Vec<Excluded>,
+    hood: Neighbourhood,
+    pipeline: Pipeline,
+    coupling: BodyCoupling,
+    scratch: Scratch,
+}
+
+impl SolverConfig {
+    /// The numerics of `n` for a scene of medium `medium` (the runaway limit defaults to the
+    /// medium's signal speed).
+    pub fn new(medium: Medium, n: &Numerics) -> Self {
+        let signal = match medium {
+            Medium::Water(w) => w.eos.c0,
+            Medium::Soil(s) => s.wave_speed,
+        };
+        Self {
+            medium,
+            cfl: n.cfl,
+            max_speed: n.max_speed.unwrap_or(signal),
+            relaxation_time: n.relaxation_time,
+            lost_particles: n.lost_particles,
+        }
+    }
 }
 
 impl Solver {
-    pub fn new(scene: Scene, cfl: Real, max_speed: Option<Real>) -> Result<Self, String> {
+    /// The solver of a validated scenario: its scene built, its numerics applied.
+    pub fn from_scenario(sc: &Scenario) -> Result<Self, String> {
+        Self::from_scene(Scene::build(sc)?, &sc.numerics)
+    }
+
+    /// The solver of a built scene (a test or the bench may set the particles in motion first)
+    /// with the numerics `n` of its scenario.
+    pub fn from_scene(scene: Scene, n: &Numerics) -> Result<Self, String> {
         let medium = match (scene.water, scene.soil) {
             (Some(w), None) => Medium::Water(w),
             (None, Some(s)) => Medium::Soil(s),
             _ => return Err("the scene needs exactly one medium material (water or soil)".into()),
         };
-        let support = scene.kernel.support();
+        let config = SolverConfig::new(medium, n);
         if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
             return Err(format!(
                 "key `numerics.spacing`: {} particles, more than the {} a scene can hold",
@@ -213,101 +169,98 @@ impl Solver {
                 crate::neighbors::verlet_list::MAX_PARTICLES
             ));
         }
-        let skin = list_skin(&scene.domain, support);
-        let cells = CellList::with_skin(scene.domain.clone(), support, skin)?;
-        let lists = VerletLists::new(&cells);
-        let n = scene.particles.len();
-        let has_walls = scene.particles.kind.contains(&Kind::Wall);
-        if let Some(k) = (0..n).find(|&k| !scene.domain.contains(&scene.particles.pos[k])) {
+        let p = &scene.particles;
+        let has_bodies = !scene.bodies.is_empty();
+        let hood = Neighbourhood::new(&scene.domain, scene.kernel.support(), p, has_bodies)?;
+        if let Some(k) = (0..p.len()).find(|&k| !scene.domain.contains(&p.pos[k])) {
             return Err(format!(
                 "particle {} at {:?} starts outside the domain",
                 k,
-                scene.particles.pos[k].as_slice()
+                p.pos[k].as_slice()
             ));
         }
-        let signal = match medium {
-            Medium::Water(w) => w.eos.c0,
-            Medium::Soil(s) => s.wave_speed,
+        let coupling = BodyCoupling::new(&scene.bodies, &medium);
+        let bodies = &scene.bodies.bodies;
+        let needs = Needs {
+            walls: hood.has_walls(),
+            bodies: has_bodies,
+            interface_bodies: coupling.has_interface_bodies(),
+            rigid_before: bodies.iter().any(|b| b.variant.rigid_continuity),
+            rigid_after: bodies.iter().any(|b| !b.variant.rigid_continuity),
+            exclude_lost: config.lost_particles == LostParticles::Exclude,
         };
+        let form = PairPasses::detect(&scene.kernel);
+        let pipeline = match medium {
+            Medium::Water(w) => Pipeline::for_water(&needs, w, form),
+            Medium::Soil(s) => Pipeline::for_soil(&needs, s, form, scene.wall_friction.is_some()),
+        };
+        let n = p.len();
         let mut s = Self {
-            cells,
-            lists,
-            rebuilds: 0,
-            medium,
-            time: 0.0,
-            steps: 0,
-            interactions: 0,
-            cfl,
-            max_speed: max_speed.unwrap_or(signal),
-            last_dt: 0.0,
-            relaxation_time: 0.0,
-            lost_particles: LostParticles::Stop,
+            clock: Clock {
+                amax: scene.gravity.norm(),
+                ..Clock::default()
+            },
+            config,
             excluded: Vec::new(),
-            amax: scene.gravity.norm(),
-            acc: vec![Vec3::zeros(); n],
-            pairs: vec![0; n],
-            visc_vel: vec![Vec3::zeros(); n],
-            momentum_in: Vec::new(),
-            continuity_in: Vec::new(),
-            passes: PairPasses::default(),
-            soil_momentum_in: Vec::new(),
-            soil_continuity_in: Vec::new(),
-            soil_reference: false,
-            art: Vec::new(),
-            correction: Vec::new(),
-            drho: vec![0.0; n],
-            sort_done: Vec::new(),
-            acc_sorted: Vec::new(),
-            wall_slots: Vec::new(),
-            wall_state: Vec::new(),
-            medium_before: Vec::new(),
-            has_walls,
-            slot: Vec::new(),
-            body_eos: Vec::new(),
-            iface_body: scene
-                .bodies
-                .bodies
-                .iter()
-                .map(|b| b.variant.coupling == crate::rigid::variants::Coupling::Interface)
-                .collect(),
-            iface_slots: Vec::new(),
-            iface_state: Vec::new(),
-            iface_own: Vec::new(),
-            first_dt: 0.0,
+            hood,
+            pipeline,
+            coupling,
+            scratch: Scratch {
+                acc: vec![Vec3::zeros(); n],
+                pairs: vec![0; n],
+                visc_vel: vec![Vec3::zeros(); n],
+                drho: vec![0.0; n],
+                ..Scratch::default()
+            },
             scene,
         };
-        s.passes = PairPasses::detect(&s.scene.kernel);
-        if let Medium::Water(w) = medium {
-            s.body_eos = s
-                .scene
-                .bodies
-                .bodies
-                .iter()
-                .map(|b| crate::physics::eos::Tait {
-                    rho0: b.pair_density,
-                    ..w.eos
-                })
-                .collect();
-        }
         s.sort();
         for (b, &(v, w)) in s.scene.bodies.bodies.iter_mut().zip(&s.scene.body_motion) {
-            b.set_motion(&mut s.scene.particles, &s.slot, v, w);
+            b.set_motion(&mut s.scene.particles, &s.hood.slot, v, w);
         }
-        s.walls();
-        s.interface();
+        s.run_stage(Stage::ViscosityVelocity, 0.0)
+            .and_then(|_| s.run_stage(Stage::Walls, 0.0))
+            .and_then(|_| s.run_stage(Stage::InterfaceState, 0.0))
+            .map_err(|b| b.to_string())?;
         Ok(s)
     }
 
+    /// Runs soil's passes in their reference form (`physics::soil::rates`) or in the form chosen
+    /// at construction, for the tests and benches that compare the two.
+    #[cfg(any(test, feature = "internals"))]
+    pub fn use_reference_soil_passes(&mut self, reference: bool) {
+        if let MediumPasses::Soil(s) = &mut self.pipeline.passes {
+            s.use_reference(reference);
+        }
+    }
+
+    /// Runs one stage on the current state without advancing time, for the criterion bench:
+    /// `SortIfStale` sorts whatever the lists say, `Force` runs over the last step, the others
+    /// over a zero step.
+    #[cfg(any(test, feature = "internals"))]
+    pub fn run_stage_alone(&mut self, stage: Stage) {
+        match stage {
+            Stage::SortIfStale => self.sort(),
+            Stage::Force => self.force(self.clock.last_dt),
+            Stage::TimeStep => {
+                let _ = self.time_step(1.0);
+            }
+            _ => {
+                let _ = self.run_stage(stage, 0.0);
+            }
+        }
+    }
+
+    /// The stages of this solver's step, in order.
+    pub fn stages(&self) -> &[Stage] {
+        &self.pipeline.stages
+    }
+
+    /// What a checkpoint keeps of the solver besides the particles and bodies.
     pub fn state(&self) -> SolverState {
         SolverState {
-            time: self.time,
-            steps: self.steps,
-            interactions: self.interactions,
-            last_dt: self.last_dt,
-            amax: self.amax,
-            rebuilds: self.rebuilds,
-            list_origin: self.lists.origin().to_vec(),
-            first_dt: self.first_dt,
+            clock: self.clock.clone(),
+            list_origin: self.hood.lists.origin().to_vec(),
         }
     }
 
@@ -339,37 +292,10 @@ impl Solver {
         for (b, s) in self.scene.bodies.bodies.iter_mut().zip(bodies) {
             b.restore(s);
         }
-        self.time = state.time;
-        self.steps = state.steps;
-        self.interactions = state.interactions;
-        self.last_dt = state.last_dt;
-        self.amax = state.amax;
-        self.rebuilds = state.rebuilds;
-        self.first_dt = state.first_dt;
-        // The particles were saved in the order of the sort that built the lists, by the cells
-        // of `list_origin`: sorting by those cells again moves none of them, and the lists
-        // built from them are the ones the interrupted run was using.
-        let origin = &state.list_origin;
-        if origin.len() != self.scene.particles.len() {
-            return Err(format!(
-                "the checkpoint holds {} neighbour-list positions for {} particles",
-                origin.len(),
-                self.scene.particles.len()
-            ));
-        }
-        let order = self.cells.sort(origin);
-        if order.iter().enumerate().any(|(k, &o)| o as usize != k) {
-            return Err(
-                "the checkpoint's particles are not in the order of its neighbour lists".into(),
-            );
-        }
-        self.index_sorted();
-        self.lists.build(
-            &self.cells,
-            origin,
-            &self.scene.particles.kind,
-            &self.medium_before,
-        );
+        self.clock = state.clock.clone();
+        self.hood
+            .restore(&self.scene.particles, &state.list_origin)?;
+        self.coupling.index(&self.scene.particles);
         Ok(())
     }
 
@@ -377,30 +303,29 @@ impl Solver {
     /// by the CPU and the kernel; water's force pass with the gradient correction and soil's
     /// passes with artificial stress, Coulomb walls or the gradient correction are scalar.
     pub fn pair_passes(&self) -> &'static str {
-        match self.medium {
-            Medium::Water(w) => self.passes.name(w.gradient_correction),
-            Medium::Soil(s) if self.soil_fast(s) => self.passes.name(false),
-            Medium::Soil(_) => "scalar",
-        }
+        self.pipeline.form_name()
     }
 
     /// The Verlet lists the passes scan.
     pub fn lists(&self) -> &VerletLists {
-        &self.lists
-    }
-
-    /// The cell list of the last sort. Its scans are exact for the positions of that sort;
-    /// for the current positions use [`Solver::for_each_neighbor`] (water scenes sort only when
-    /// their Verlet lists must be rebuilt).
-    pub fn cells(&self) -> &CellList {
-        &self.cells
+        &self.hood.lists
     }
 
     /// Calls `f(j, x_ij, r)` for every particle `j` closer than the kernel support to particle
     /// `i` (a slot) at the current positions, as the passes see them.
     pub fn for_each_neighbor(&self, i: usize, f: impl FnMut(usize, Vec3, Real)) {
         let pos = &self.scene.particles.pos;
-        self.lists.for_each_neighbor(i, pos, f)
+        self.hood.lists.for_each_neighbor(i, pos, f)
+    }
+
+    /// Slot of each particle id after the last sort (filled only when the scene has bodies).
+    pub fn slots(&self) -> &[usize] {
+        &self.hood.slot
+    }
+
+    /// Accelerations of the last force pass (m/s²), by slot.
+    pub fn accelerations(&self) -> &[Vec3] {
+        &self.scratch.acc
     }
 
     /// Wraps the particles into the domain along its periodic axes, sorts them by cell and
@@ -412,125 +337,131 @@ impl Solver {
     /// [`Solver::sort`]; `carry_acc`: also reorder the force pass's accelerations (a sort in
     /// the middle of a step, between the drift and the continuity).
     fn resort(&mut self, carry_acc: bool) {
-        let domain = &self.scene.domain;
-        if domain.periodic.iter().any(|&p| p) {
-            par_for(&mut self.scene.particles.pos, |_, x| domain.wrap(x));
+        let s = &mut self.scratch;
+        let carried = carry_acc.then_some((&mut s.acc, &mut s.acc_sorted));
+        self.hood.sort(&mut self.scene.particles, carried);
+        if !self.scene.bodies.is_empty() {
+            self.coupling.index(&self.scene.particles);
         }
-        let order = self.cells.sort(&self.scene.particles.pos);
-        self.scene.particles.reorder(order, &mut self.sort_done);
-        if carry_acc {
-            self.acc_sorted.clear();
-            self.acc_sorted
-                .extend(order.iter().map(|&o| self.acc[o as usize]));
-            std::mem::swap(&mut self.acc, &mut self.acc_sorted);
-        }
-        self.index_sorted();
-        let p = &self.scene.particles;
-        self.lists
-            .build(&self.cells, &p.pos, &p.kind, &self.medium_before);
-        self.rebuilds += 1;
+        self.clock.rebuilds += 1;
     }
 
-    /// Stage 2 (and, for Verlet lists, before the continuity pass): sorts unless the lists
-    /// still hold.
+    /// Sorts unless the lists still hold for the current positions.
     fn sort_if_stale(&mut self, carry_acc: bool) {
-        if self.lists.stale(&self.scene.particles.pos) {
+        if self.hood.stale(&self.scene.particles.pos) {
             self.resort(carry_acc);
         }
     }
 
-    /// The slots of the wall particles, the medium count before each slot, and the slot of each
-    /// body particle, for the order of the last sort.
-    fn index_sorted(&mut self) {
-        if self.has_walls {
-            let kind = &self.scene.particles.kind;
-            self.wall_slots.clear();
-            self.wall_slots
-                .extend((0..kind.len() as u32).filter(|&i| kind[i as usize] == Kind::Wall));
-            self.wall_state
-                .resize(self.wall_slots.len(), WallState::default());
-            // Medium particles before each sorted slot, so that a wall particle with no medium
-            // in its stencil (a dry wall) is known without scanning its neighbours.
-            self.medium_before.clear();
-            self.medium_before.push(0);
-            let mut count = 0u32;
-            for &k in kind.iter() {
-                count += k.moves() as u32;
-                self.medium_before.push(count);
-            }
-        }
-        if !self.scene.bodies.is_empty() {
-            self.scene.particles.fill_slots(&mut self.slot);
-            self.index_interface();
-        }
-    }
-
-    /// Runs one stage on the current state without advancing time (for the benchmarks).
-    pub fn run_stage(&mut self, stage: Stage) {
-        match stage {
-            Stage::Sort => self.sort(),
-            Stage::Walls => self.walls(),
-            Stage::Force => self.force_pass(self.last_dt),
-            Stage::Continuity => self.continuity(0.0),
-        }
-    }
-
-    /// Slot of each particle id after the last sort (filled only when the scene has bodies).
-    pub fn slots(&self) -> &[usize] {
-        &self.slot
-    }
-
     /// Advances one step of at most `dt_max` seconds; returns the step taken.
     pub fn step(&mut self, dt_max: Real) -> Result<Real, BlowUp> {
-        let h = self.scene.kernel.h;
-        if !self.scene.bodies.is_empty() {
-            self.scene
-                .bodies
-                .begin_step(&self.scene.particles, &self.slot);
+        let mut dt = dt_max;
+        for k in 0..self.pipeline.stages.len() {
+            let stage = self.pipeline.stages[k];
+            if stage == Stage::TimeStep {
+                dt = self.time_step(dt_max)?;
+            } else {
+                self.run_stage(stage, dt)?;
+            }
         }
-        // Stage 1.
+        Ok(dt)
+    }
+
+    /// Runs one stage over a step `dt` (the time step itself is [`Solver::time_step`]).
+    fn run_stage(&mut self, stage: Stage, dt: Real) -> Result<(), BlowUp> {
+        let gravity = self.scene.gravity;
+        let (scene, scratch) = (&mut self.scene, &mut self.scratch);
+        match stage {
+            Stage::BodiesBeginStep => scene.bodies.begin_step(&scene.particles, &self.hood.slot),
+            Stage::TimeStep => {}
+            Stage::SortIfStale => self.sort_if_stale(false),
+            Stage::ViscosityVelocity => walls::viscosity_velocity(scene, scratch),
+            Stage::Walls => walls::walls(scene, &self.hood, &self.config.medium, scratch),
+            Stage::InterfaceState => self.coupling.extrapolate(
+                &scene.particles,
+                &self.hood.lists,
+                (scene.kernel, gravity),
+                &self.config.medium,
+            ),
+            Stage::Force => self.force(dt),
+            Stage::KickDrift => {
+                let damping = integrate::damping(self.clock.time, self.config.relaxation_time, dt);
+                integrate::kick_drift(&mut scene.particles, scratch, dt, damping);
+            }
+            Stage::BodiesBeforeContinuity => self.correct_bodies(dt, true),
+            Stage::SortIfStaleForContinuity => self.sort_if_stale(true),
+            Stage::Continuity => match &mut self.pipeline.passes {
+                MediumPasses::Water(w) => w.continuity(scene, &self.hood.lists, scratch),
+                MediumPasses::Soil(s) => s.continuity(scene, &self.hood.lists, scratch, dt),
+            },
+            Stage::DensityUpdate => integrate::density_update(
+                &mut scene.particles,
+                scratch,
+                &self.config.medium,
+                &self.coupling,
+                dt,
+            ),
+            Stage::BodiesAfterContinuity => self.correct_bodies(dt, false),
+            Stage::AdvanceClock => {
+                self.clock.time += dt;
+                self.clock.steps += 1;
+            }
+            Stage::ExcludeLeaving => self.exclude_leaving(),
+            Stage::Checks => timestep::check(
+                &scene.particles,
+                &scene.domain,
+                self.config.max_speed,
+                self.clock.steps,
+                self.clock.time,
+            )?,
+        }
+        Ok(())
+    }
+
+    /// Stage 1: the CFL step, at most `dt_max`; a blow-up if it fell below [`DT_FLOOR`] of the
+    /// run's first step.
+    fn time_step(&mut self, dt_max: Real) -> Result<Real, BlowUp> {
+        let h = self.scene.kernel.h;
         let dt = {
             let signal = par_max(self.scene.particles.len(), |i| self.signal_speed(i));
-            timestep::cfl_dt(h, self.cfl, signal, self.amax)
+            timestep::cfl_dt(h, self.config.cfl, signal, self.clock.amax)
         };
-        if self.first_dt == 0.0 {
-            self.first_dt = dt;
-        } else if dt < DT_FLOOR * self.first_dt {
+        if self.clock.first_dt == 0.0 {
+            self.clock.first_dt = dt;
+        } else if dt < DT_FLOOR * self.clock.first_dt {
             return Err(self.dt_floor_blow_up(dt));
         }
-        self.last_dt = dt;
-        let dt = dt.min(dt_max);
-        // Stages 2 and 3. Without bodies nothing has moved since the lists were last checked,
-        // before the last continuity pass (or built: new, sorted, restored).
-        if !self.scene.bodies.is_empty() {
-            self.sort_if_stale(false);
+        self.clock.last_dt = dt;
+        Ok(dt.min(dt_max))
+    }
+
+    /// Stage 4: the medium's force pass, then the interface bodies' accelerations with their
+    /// real mass, the pair count and the largest acceleration.
+    fn force(&mut self, dt: Real) {
+        let (scene, hood, scratch) = (&mut self.scene, &self.hood, &mut self.scratch);
+        let coupling = &mut self.coupling;
+        match &mut self.pipeline.passes {
+            MediumPasses::Water(w) => w.force(scene, &hood.lists, coupling, scratch),
+            MediumPasses::Soil(s) => s.force(scene, &hood.lists, coupling, scratch, dt),
         }
-        self.walls();
-        self.interface();
-        // Stage 4.
-        self.force_pass(dt);
-        self.kick_drift(dt);
-        // Stages 5 to 7.
-        self.correct_bodies(dt, true);
-        // The continuity pass reads the moved positions: the lists must hold for them.
-        self.sort_if_stale(true);
-        self.continuity(dt);
-        self.density_update(dt);
-        self.correct_bodies(dt, false);
-        self.time += dt;
-        self.steps += 1;
-        // Stage 8.
-        if self.lost_particles == LostParticles::Exclude {
-            self.exclude_leaving();
-        }
-        timestep::check(
-            &self.scene.particles,
-            &self.scene.domain,
-            self.max_speed,
-            self.steps,
-            self.time,
-        )
-        .map(|_| dt)
+        let Scratch { acc, pairs, .. } = scratch;
+        coupling.finish_force(acc, pairs, &scene.particles, &scene.bodies, scene.gravity);
+        self.clock.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
+        self.clock.amax = par_max(acc.len(), |i| acc[i].norm());
+    }
+
+    /// Stages 5 and 7: the rigid correction of the bodies whose variant corrects before
+    /// (`before_continuity`) or after the continuity pass.
+    fn correct_bodies(&mut self, dt: Real, before_continuity: bool) {
+        let gravity = self.scene.gravity;
+        self.scene.bodies.correct(
+            &mut self.scene.particles,
+            &self.hood.slot,
+            &self.scratch.acc,
+            &gravity,
+            dt,
+            before_continuity,
+        );
     }
 
     /// Stage 8 under `lost_particles = "exclude"`: every medium particle outside the domain
@@ -557,7 +488,7 @@ impl Solver {
         for i in gone {
             self.excluded.push(Excluded {
                 id: p.id[i],
-                time: self.time,
+                time: self.clock.time,
                 pos: p.pos[i].into(),
                 speed: p.vel[i].norm(),
             });
@@ -573,10 +504,10 @@ impl Solver {
     #[inline]
     fn signal_speed(&self, i: usize) -> Real {
         let p = &self.scene.particles;
-        match (p.kind[i], self.medium) {
+        match (p.kind[i], self.config.medium) {
             (Kind::Wall | Kind::Lost, _) => 0.0,
             (Kind::Body, Medium::Water(_)) => {
-                self.body_eos[p.body[i] as usize].sound_speed(p.rho[i]) + p.vel[i].norm()
+                self.coupling.body_sound_speed(p.body[i], p.rho[i]) + p.vel[i].norm()
             }
             (_, Medium::Water(w)) => w.eos.sound_speed(p.rho[i]) + p.vel[i].norm(),
             (_, Medium::Soil(s)) => s.wave_speed + p.vel[i].norm(),
@@ -588,18 +519,19 @@ impl Solver {
     fn dt_floor_blow_up(&self, dt: Real) -> BlowUp {
         let p = &self.scene.particles;
         let h = self.scene.kernel.h;
+        let acc = &self.scratch.acc;
         let signal = |i: usize| self.signal_speed(i);
         let argmax = |f: &dyn Fn(usize) -> Real| {
             (0..p.len()).fold(0, |best, i| if f(i) > f(best) { i } else { best })
         };
-        let (is, ia) = (argmax(&signal), argmax(&|i| self.acc[i].norm()));
-        let by_signal = self.cfl * h / signal(is).max(1e-12) <= dt * (1.0 + 1e-9);
+        let (is, ia) = (argmax(&signal), argmax(&|i| acc[i].norm()));
+        let by_signal = self.config.cfl * h / signal(is).max(1e-12) <= dt * (1.0 + 1e-9);
+        let first = self.clock.first_dt;
         let (i, what) = if by_signal {
             (
                 is,
                 format!(
-                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({:.3e} s): stage 1, signal speed c + |v| = {:.4e} m/s (density {:.6e} kg/m³)",
-                    self.first_dt,
+                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({first:.3e} s): stage 1, signal speed c + |v| = {:.4e} m/s (density {:.6e} kg/m³)",
                     signal(is),
                     p.rho[is]
                 ),
@@ -608,35 +540,17 @@ impl Solver {
             (
                 ia,
                 format!(
-                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({:.3e} s): stage 1, acceleration {:.4e} m/s² of the last force pass",
-                    self.first_dt,
-                    self.acc[ia].norm()
+                    "set a time step of {dt:.3e} s, below {DT_FLOOR} of the first ({first:.3e} s): stage 1, acceleration {:.4e} m/s² of the last force pass",
+                    acc[ia].norm()
                 ),
             )
         };
         BlowUp {
-            step: self.steps,
-            time: self.time,
+            step: self.clock.steps,
+            time: self.clock.time,
             id: p.id[i],
             pos: [p.pos[i].x, p.pos[i].y, p.pos[i].z],
             what,
         }
-    }
-
-    /// Stages 5 and 7: the rigid correction of the bodies whose variant corrects before
-    /// (`before_continuity`) or after the continuity pass.
-    fn correct_bodies(&mut self, dt: Real, before_continuity: bool) {
-        if self.scene.bodies.is_empty() {
-            return;
-        }
-        let gravity = self.scene.gravity;
-        self.scene.bodies.correct(
-            &mut self.scene.particles,
-            &self.slot,
-            &self.acc,
-            &gravity,
-            dt,
-            before_continuity,
-        );
     }
 }

@@ -53,13 +53,12 @@ slip = "free-slip"
 fn held_force(text: &str, sets: &[String], rho_medium: f64, window: f64) -> f64 {
     let (sc, _) = scenario::load_str(text, "held-box", sets).unwrap();
     let scene = Scene::build(&sc).unwrap();
-    let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
-    s.relaxation_time = sc.numerics.relaxation_time;
+    let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
     let end = sc.numerics.end_time;
     let (mut sum, mut time) = (0.0, 0.0);
-    while s.time < end - 1e-12 {
-        let dt = s.step(end - s.time).unwrap();
-        if s.time > end - window {
+    while s.clock.time < end - 1e-12 {
+        let dt = s.step(end - s.clock.time).unwrap();
+        if s.clock.time > end - window {
             sum += s.scene.bodies.bodies[0].contact_force.y * dt;
             time += dt;
         }
@@ -172,14 +171,14 @@ fn light_and_dense_bodies_rest_on_the_floor_at_the_default_time_step() {
         sets.push(format!("bodies.0.density={density}"));
         sets.push("variant=recommended".into());
         let (sc, _) = scenario::load_str(&text, "resting-on-floor", &sets).unwrap();
-        let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+        let mut s = Solver::from_scenario(&sc).unwrap();
         let end = sc.numerics.end_time;
-        while s.time < end - 1e-12 {
-            s.step(end - s.time).unwrap();
+        while s.clock.time < end - 1e-12 {
+            s.step(end - s.clock.time).unwrap();
         }
         let b = &s.scene.bodies.bodies[0];
         (
-            s.steps,
+            s.clock.steps,
             b.centre.y - b.centre0.y,
             b.velocity.norm(),
             sc.numerics.spacing,
@@ -252,7 +251,7 @@ fn a_time_step_below_the_floor_stops_the_run_naming_the_particle() {
     let path = crate::common::scenario_path("floating-box-slab");
     let text = std::fs::read_to_string(&path).unwrap();
     let (sc, _) = scenario::load_str(&text, "floating-box", &[]).unwrap();
-    let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+    let mut s = Solver::from_scenario(&sc).unwrap();
     s.step(1.0).unwrap();
     // Tait: c = c0 (ρ/ρ0)^3, so ten times the density is a thousand times the sound speed.
     let k = (0..s.scene.particles.len())

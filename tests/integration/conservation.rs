@@ -84,7 +84,7 @@ fn run_blob(material: &str, steps: usize) -> (f64, [f64; 2]) {
         p.rho[i] *= 1.0 + 0.01 * (tau * (x.x + x.y)).cos();
     }
     let mass0: Vec<u64> = p.mass.iter().map(|m| m.to_bits()).collect();
-    let mut s = Solver::new(scene, 0.2, None).unwrap();
+    let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
     let (p0, scale) = momentum(&s);
     let e0 = mechanical_energy(&s);
     let mut rise = [0.0f64; 2];

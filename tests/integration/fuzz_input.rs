@@ -53,7 +53,7 @@ fn check(text: &str) {
         Ok(s) => s,
         Err(m) => return one_line(&m),
     };
-    match Solver::new(scene, sc.numerics.cfl, sc.numerics.max_speed) {
+    match Solver::from_scene(scene, &sc.numerics) {
         Ok(_) => {
             ACCEPTED.fetch_add(1, Ordering::Relaxed);
         }

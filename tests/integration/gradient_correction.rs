@@ -12,14 +12,14 @@ use sphpms::solver::Solver;
 fn first_step_acceleration(name: &str, sets: &[String], y_lo: f64, y_hi: f64) -> f64 {
     let loaded = scenario::load(&scenario_path(name), sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
-    let mut s = Solver::new(scene, 0.2, None).unwrap();
+    let mut s = Solver::from_scene(scene, &loaded.scenario.numerics).unwrap();
     s.step(1e-9).unwrap();
     let p = &s.scene.particles;
     let (mut sum, mut n) = (0.0, 0);
     for i in 0..p.len() {
         let y = p.pos[i].y;
         if p.kind[i] == Kind::Medium && y > y_lo && y < y_hi {
-            sum += s.acc[i].y / 9.81;
+            sum += s.accelerations()[i].y / 9.81;
             n += 1;
         }
     }

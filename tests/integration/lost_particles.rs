@@ -9,11 +9,17 @@ use sphpms::solver::Solver;
 /// The plane dam break at a/10 with its highest water particle lifted just above the domain's
 /// top before the first step.
 fn lifted(policy: LostParticles) -> (Solver, u32) {
-    let sets = ["numerics.spacing=0.005715".to_string()];
+    let policy = match policy {
+        LostParticles::Stop => "stop",
+        LostParticles::Exclude => "exclude",
+    };
+    let sets = [
+        "numerics.spacing=0.005715".to_string(),
+        format!("numerics.lost_particles=\"{policy}\""),
+    ];
     let loaded = scenario::load(&scenario_path("dam-break"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
-    let mut s = Solver::new(scene, loaded.scenario.numerics.cfl, None).unwrap();
-    s.lost_particles = policy;
+    let mut s = Solver::from_scene(scene, &loaded.scenario.numerics).unwrap();
     let p = &mut s.scene.particles;
     let k = (0..p.len())
         .filter(|&i| p.kind[i] == Kind::Medium)

@@ -245,7 +245,7 @@ fn a_plane_body_rotates_about_z_and_keeps_its_angular_momentum() {
         let (sc, _) =
             scenario::load_str(PLANE_BODY, "plane-body", &[format!("variant={variant}")]).unwrap();
         let scene = Scene::build(&sc).unwrap();
-        let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
+        let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
         let lz = |s: &Solver| {
             let b = &s.scene.bodies.bodies[0];
             let (p, slot) = (&s.scene.particles, s.slots());
@@ -266,7 +266,7 @@ fn a_plane_body_rotates_about_z_and_keeps_its_angular_momentum() {
         };
         let l0 = lz(&s);
         assert!(l0.z > 0.0 && l0.x == 0.0 && l0.y == 0.0);
-        while s.time < sc.numerics.end_time {
+        while s.clock.time < sc.numerics.end_time {
             s.step(1.0).unwrap();
         }
         let l1 = lz(&s);
@@ -317,11 +317,11 @@ fn the_plane_dam_break_stays_in_its_tank_to_t_12() {
     )
     .unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
-    let mut s = Solver::new(scene, loaded.scenario.numerics.cfl, None).unwrap();
+    let mut s = Solver::from_scene(scene, &loaded.scenario.numerics).unwrap();
     let end = 12.0 / (2.0 * 9.81 / 0.05715f64).sqrt();
     let dx = s.scene.dx;
     let mut deepest = 0.0f64;
-    while s.time < end {
+    while s.clock.time < end {
         s.step(1.0).unwrap();
         let p = &s.scene.particles;
         for i in 0..p.len() {

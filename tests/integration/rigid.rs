@@ -50,16 +50,16 @@ fn throw(variant: &str) -> Outcome {
     let (sc, _) =
         scenario::load_str(FREE_BODY, "free-body", &[format!("variant={variant}")]).unwrap();
     let scene = Scene::build(&sc).unwrap();
-    let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
+    let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
     let gauge = BodyGauge::new(&s.scene.bodies.bodies[0]);
     let (x0, w) = (s.scene.bodies.bodies[0].centre0, 2.0);
     let (mut stretch, mut dt_max) = (0.0, 0.0f64);
-    while s.time < sc.numerics.end_time {
+    while s.clock.time < sc.numerics.end_time {
         let dt = s.step(1.0).unwrap();
         stretch += 0.5 * (w * dt).powi(2);
         dt_max = dt_max.max(dt);
     }
-    let t = s.time;
+    let t = s.clock.time;
     let b = &s.scene.bodies.bodies[0];
     let (p, slot) = (&s.scene.particles, s.slots());
     let exact = x0 + Vec3::new(1.0, 2.0, 0.5) * t + Vec3::new(0.0, -9.81, 0.0) * (0.5 * t * t);
@@ -148,12 +148,12 @@ velocity = [-1.0, 0.0, 0.0]
 "#;
     let (sc, _) = scenario::load_str(&text, "two-bodies", &[]).unwrap();
     let scene = Scene::build(&sc).unwrap();
-    let mut s = Solver::new(scene, sc.numerics.cfl, None).unwrap();
+    let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
     let mut dt_max = 0.0f64;
-    while s.time < 0.3 {
+    while s.clock.time < 0.3 {
         dt_max = dt_max.max(s.step(1.0).unwrap());
     }
-    let t = s.time;
+    let t = s.clock.time;
     let g = Vec3::new(0.0, -9.81, 0.0) * (0.5 * t * t);
     for (k, v0) in [
         (0, Vec3::new(1.0, 2.0, 0.5)),
@@ -220,16 +220,16 @@ fn exact_rotation_variants() -> Vec<&'static str> {
 fn a_tumbling_box_keeps_its_angular_momentum_and_energy() {
     for variant in exact_rotation_variants() {
         let (sc, _) = scenario::load_str(FREE_BODY, "tumbler", &tumbler(variant, &[])).unwrap();
-        let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+        let mut s = Solver::from_scenario(&sc).unwrap();
         let (p0, l0, e0) = particle_momenta(&s);
         let mass = s.scene.bodies.bodies[0].total_mass;
         let g = Vec3::new(0.0, -9.81, 0.0);
-        while s.time < 1.0 - 1e-12 {
-            s.step(1.0 - s.time).unwrap();
+        while s.clock.time < 1.0 - 1e-12 {
+            s.step(1.0 - s.clock.time).unwrap();
         }
         let (p1, l1, e1) = particle_momenta(&s);
         let dl = (l1 - l0).norm() / l0.norm();
-        let dp = (p1 - (p0 + g * (mass * s.time))).norm() / p0.norm();
+        let dp = (p1 - (p0 + g * (mass * s.clock.time))).norm() / p0.norm();
         let de = (e1 - e0).abs() / e0;
         println!("{variant}: |L(1 s) - L(0)|/|L| = {dl:.2e}, momentum {dp:.2e}, energy {de:.2e}");
         assert!(
@@ -281,7 +281,7 @@ fn an_intermediate_axis_spin_flips_with_the_analytic_period() {
     for variant in exact_rotation_variants() {
         let sets = tumbler(variant, &sets);
         let (sc, _) = scenario::load_str(FREE_BODY, "tumbler", &sets).unwrap();
-        let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+        let mut s = Solver::from_scenario(&sc).unwrap();
         let b = &s.scene.bodies.bodies[0];
         let inertia = b.inertia_ref;
         let moments = [inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]];
@@ -290,15 +290,15 @@ fn an_intermediate_axis_spin_flips_with_the_analytic_period() {
         // Times at which the body's y axis crosses the plane normal to L: the flips.
         let mut crossings = Vec::new();
         let mut last = 1.0;
-        while s.time < sc.numerics.end_time - 1e-12 && crossings.len() < 3 {
-            let t0 = s.time;
+        while s.clock.time < sc.numerics.end_time - 1e-12 && crossings.len() < 3 {
+            let t0 = s.clock.time;
             s.step(1.0).unwrap();
             let b = &s.scene.bodies.bodies[0];
             let axis = sphpms::rigid::quaternion::matrix(&b.orientation) * Vec3::y();
             let c = axis.dot(&l0);
             if c * last < 0.0 {
                 // Linear interpolation of the crossing inside the step.
-                crossings.push(t0 + (s.time - t0) * last / (last - c));
+                crossings.push(t0 + (s.clock.time - t0) * last / (last - c));
             }
             last = c;
         }
@@ -306,7 +306,7 @@ fn an_intermediate_axis_spin_flips_with_the_analytic_period() {
             crossings.len() == 3,
             "{variant}: {} flips in {} s",
             crossings.len(),
-            s.time
+            s.clock.time
         );
         // Successive flips are half a period apart.
         let measured = crossings[2] - crossings[0];

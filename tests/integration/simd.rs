@@ -10,7 +10,7 @@ use sphpms::physics::fluid_rates::{
     water_acceleration, water_continuity, ContinuityIn, MomentumIn, WaterPass,
 };
 use sphpms::physics::fluid_rates_avx2 as avx2;
-use sphpms::scenario::{self, Scene};
+use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// The largest differences between the scalar and AVX2 passes over the medium and body
@@ -77,7 +77,7 @@ fn the_avx2_passes_give_the_scalar_rates() {
         let sc = scenario::load(&scenario_path("dam-break-slab"), sets)
             .unwrap()
             .scenario;
-        Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap()
+        Solver::from_scenario(&sc).unwrap()
     };
     let mut runs = [
         ("dam break", scene(&[]), false),

@@ -240,9 +240,9 @@ friction_angle = {delta}
                 *v = Vec3::new(0.5, 0.0, 0.0);
             }
         }
-        let mut s = Solver::new(scene, 0.2, None).unwrap();
-        while s.time < 0.05 {
-            s.step(0.05 - s.time).unwrap();
+        let mut s = Solver::from_scene(scene, &sc.numerics).unwrap();
+        while s.clock.time < 0.05 {
+            s.step(0.05 - s.clock.time).unwrap();
         }
         let p = &s.scene.particles;
         let (mut mv, mut m) = (0.0, 0.0);
@@ -300,9 +300,9 @@ fn a_soil_collapse_on_a_free_slip_floor_stays_in_its_tank() {
     let loaded =
         scenario::load(&crate::common::scenario_path("soil-collapse-slab"), &sets).unwrap();
     let scene = Scene::build(&loaded.scenario).unwrap();
-    let mut s = Solver::new(scene, loaded.scenario.numerics.cfl, None).unwrap();
-    while s.time < 0.2 {
-        if let Err(e) = s.step(0.2 - s.time) {
+    let mut s = Solver::from_scene(scene, &loaded.scenario.numerics).unwrap();
+    while s.clock.time < 0.2 {
+        if let Err(e) = s.step(0.2 - s.clock.time) {
             panic!("blew up: {e:?}");
         }
     }

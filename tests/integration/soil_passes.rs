@@ -13,7 +13,7 @@ use sphpms::physics::soil::rates_packed::{
     soil_acceleration_packed, soil_continuity_packed, SoilContinuityIn, SoilMomentumIn, SoilPass,
 };
 use sphpms::physics::Fields;
-use sphpms::scenario::{self, Scene};
+use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// One form of both soil passes: particle `i`'s density rate, velocity gradient, acceleration
@@ -25,7 +25,7 @@ fn collapse(name: &str, sets: &[&str]) -> Solver {
     let sc = scenario::load(&scenario_path(name), &sets)
         .unwrap()
         .scenario;
-    Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap()
+    Solver::from_scenario(&sc).unwrap()
 }
 
 /// The largest differences between the reference and a fast form over the medium particles,
@@ -172,13 +172,13 @@ fn the_soil_stress_stays_symmetric() {
 fn a_run_with_the_fast_soil_passes_follows_the_reference_run() {
     let mut fast = collapse("soil-collapse", &[]);
     let mut reference = collapse("soil-collapse", &[]);
-    reference.soil_reference = true;
+    reference.use_reference_soil_passes(true);
     assert_eq!(reference.pair_passes(), "scalar");
-    while fast.time < 0.05 {
-        fast.step(0.05 - fast.time).unwrap();
-        reference.step(0.05 - reference.time).unwrap();
+    while fast.clock.time < 0.05 {
+        fast.step(0.05 - fast.clock.time).unwrap();
+        reference.step(0.05 - reference.clock.time).unwrap();
     }
-    assert_eq!(fast.steps, reference.steps);
+    assert_eq!(fast.clock.steps, reference.clock.steps);
     let by_id = |s: &Solver| {
         let p = &s.scene.particles;
         let mut v: Vec<(u32, Vec3)> = (0..p.len()).map(|i| (p.id[i], p.pos[i])).collect();

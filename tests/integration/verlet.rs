@@ -152,14 +152,14 @@ fn wall_particles_list_only_the_medium() {
 #[test]
 fn a_thin_periodic_water_slab_narrows_the_skin_and_finds_every_pair() {
     use super::common::scenario_path;
-    use sphpms::scenario::{self, Scene};
+    use sphpms::scenario;
     use sphpms::solver::Solver;
     let sets = ["numerics.h_factor=1.5".to_string()];
     let sc = scenario::load(&scenario_path("dam-break-slab"), &sets)
         .unwrap()
         .scenario;
-    let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
-    let builds = s.rebuilds;
+    let mut s = Solver::from_scenario(&sc).unwrap();
+    let builds = s.clock.rebuilds;
     for step in 0..60 {
         s.step(1.0).unwrap();
         if step % 5 != 4 {
@@ -178,5 +178,5 @@ fn a_thin_periodic_water_slab_narrows_the_skin_and_finds_every_pair() {
             );
         }
     }
-    assert!(s.rebuilds > builds, "the lists were never rebuilt");
+    assert!(s.clock.rebuilds > builds, "the lists were never rebuilt");
 }

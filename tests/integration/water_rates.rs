@@ -6,7 +6,7 @@
 use super::common::scenario_path;
 use sphpms::neighbors::brute_force;
 use sphpms::particles::Kind;
-use sphpms::scenario::{self, Scene};
+use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// `Dρ/Dt` of medium particle `i` by brute force, for densities `rho` (the step's, before
@@ -32,16 +32,16 @@ fn the_density_rate_is_the_continuity_equation_also_after_a_sort_mid_step() {
     let sc = scenario::load(&scenario_path("dam-break-slab"), &[])
         .unwrap()
         .scenario;
-    let mut s = Solver::new(Scene::build(&sc).unwrap(), sc.numerics.cfl, None).unwrap();
+    let mut s = Solver::from_scenario(&sc).unwrap();
     let mut checked = [false; 2];
     for _ in 0..200 {
-        let (builds, slots_before) = (s.rebuilds, s.scene.particles.slots_by_id());
+        let (builds, slots_before) = (s.clock.rebuilds, s.scene.particles.slots_by_id());
         let rho_by_id: Vec<f64> = slots_before
             .iter()
             .map(|&k| s.scene.particles.rho[k])
             .collect();
         let dt = s.step(1.0).unwrap();
-        let sorted = s.rebuilds > builds;
+        let sorted = s.clock.rebuilds > builds;
         if checked[sorted as usize] {
             continue;
         }

@@ -1,0 +1,155 @@
+//! Water's pair passes (stages 4 and 6): the force pass (seed eq. 8 with `σ = -p I`,
+//! `physics::fluid_rates`) and the continuity pass (seed eq. 7), each over packed records filled
+//! right before it, in the form chosen at construction.
+
+use super::coupling::BodyCoupling;
+use super::Scratch;
+use crate::math::{Mat3, Real};
+use crate::neighbors::VerletLists;
+use crate::parallel::{par_map, par_zip2};
+use crate::particles::{Kind, Particles};
+use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
+use crate::physics::gradient_correction_bonet_lok1999::correction_matrix;
+use crate::physics::models::WaterModel;
+use crate::physics::pair_passes::PairPasses;
+use crate::scenario::schema::Slip;
+use crate::scenario::Scene;
+
+/// Water's passes: the model, the forms, and the records they read.
+pub(in crate::solver) struct WaterPasses {
+    pub model: WaterModel,
+    /// The force pass's form: scalar with the gradient correction (which only the scalar form
+    /// has), else the CPU's.
+    force_form: PairPasses,
+    continuity_form: PairPasses,
+    momentum_in: Vec<MomentumIn>,
+    continuity_in: Vec<ContinuityIn>,
+}
+
+impl WaterPasses {
+    pub fn new(model: WaterModel, form: PairPasses) -> Self {
+        Self {
+            model,
+            force_form: if model.gradient_correction {
+                PairPasses::default()
+            } else {
+                form
+            },
+            continuity_form: form,
+            momentum_in: Vec::new(),
+            continuity_in: Vec::new(),
+        }
+    }
+
+    /// `"avx2"`, `"scalar"` or `"avx2 continuity, scalar force"`.
+    pub fn form_name(&self) -> &'static str {
+        self.continuity_form.name(self.model.gradient_correction)
+    }
+
+    fn pass<'a>(&self, scene: &Scene, correction: &'a [Mat3]) -> WaterPass<'a> {
+        WaterPass {
+            kernel: scene.kernel,
+            gravity: scene.gravity,
+            water: self.model,
+            wall_ghosts: scene.slip != Slip::FreeSlip,
+            correction,
+        }
+    }
+
+    /// Stage 4's pass: the acceleration and in-support neighbour count of every particle
+    /// (zero for walls); an interface-coupled body particle's pairs with the medium only (its
+    /// other pairs are the coupling's, `BodyCoupling::water_own_pairs`).
+    pub fn force(
+        &mut self,
+        scene: &Scene,
+        lists: &VerletLists,
+        coupling: &mut BodyCoupling,
+        scratch: &mut Scratch,
+    ) {
+        let p = &scene.particles;
+        self.pack_momentum(p, coupling, scratch);
+        if self.model.gradient_correction {
+            self.correction_matrices(scene, lists, scratch);
+        }
+        let Scratch {
+            acc,
+            pairs,
+            correction,
+            ..
+        } = scratch;
+        let pass = self.pass(scene, correction);
+        coupling.water_own_pairs(&pass, &mut self.momentum_in, lists, p, &self.model.eos);
+        let (records, form, kind) = (&self.momentum_in, self.force_form, &p.kind);
+        let coupling = &*coupling;
+        par_zip2(acc, pairs, |i, a, n| {
+            (*a, *n) = if records[i].wall > 0.0 {
+                (crate::math::Vec3::zeros(), 0)
+            } else if coupling.is_interface(p, i) {
+                coupling.water_medium_pairs(&pass, records, lists, kind, i)
+            } else {
+                form.acceleration(&pass, records, lists, i)
+            };
+        });
+    }
+
+    /// The force pass's records: each particle's position, viscosity velocity, density, mass,
+    /// `p/ρ²` and sound speed (a body particle's from its body's equation of state).
+    fn pack_momentum(&mut self, p: &Particles, coupling: &BodyCoupling, scratch: &Scratch) {
+        let (kind, pos, rho, pressure, mass) = (&p.kind, &p.pos, &p.rho, &p.pressure, &p.mass);
+        let (visc_vel, eos) = (&scratch.visc_vel, &self.model.eos);
+        self.momentum_in.resize(p.len(), MomentumIn::default());
+        par_map(&mut self.momentum_in, |i| MomentumIn {
+            pos: pos[i],
+            visc_vel: visc_vel[i],
+            rho: rho[i],
+            mass: mass[i],
+            p_rho2: pressure[i] / (rho[i] * rho[i]),
+            sound: match kind[i] {
+                Kind::Body => coupling.body_sound_speed(p.body[i], rho[i]),
+                _ => eos.sound_speed(rho[i]),
+            },
+            wall: (kind[i] == Kind::Wall) as u8 as Real,
+        });
+    }
+
+    /// Bonet & Lok (1999) matrices of every moving particle, from the records' volumes (walls
+    /// keep the identity).
+    fn correction_matrices(&self, scene: &Scene, lists: &VerletLists, scratch: &mut Scratch) {
+        let mut corr = std::mem::take(&mut scratch.correction);
+        corr.resize(scratch.acc.len(), Mat3::identity());
+        let (kernel, records) = (&scene.kernel, &self.momentum_in);
+        par_map(&mut corr, |i| {
+            if records[i].wall == 0.0 {
+                let volume = |j: usize| records[j].mass / records[j].rho;
+                correction_matrix(kernel, records, volume, lists, i)
+            } else {
+                Mat3::identity()
+            }
+        });
+        scratch.correction = corr;
+    }
+
+    /// Stage 6's pass: `Dρ/Dt` of every moving particle (0 for the others) into `scratch.drho`.
+    pub fn continuity(&mut self, scene: &Scene, lists: &VerletLists, scratch: &mut Scratch) {
+        let p = &scene.particles;
+        let (kind, pos, vel, mass, rho) = (&p.kind, &p.pos, &p.vel, &p.mass, &p.rho);
+        self.continuity_in.resize(p.len(), ContinuityIn::default());
+        par_map(&mut self.continuity_in, |i| ContinuityIn {
+            pos: pos[i],
+            vel: vel[i],
+            mass: mass[i],
+            rho: rho[i],
+            volume: mass[i] / rho[i],
+            medium: (kind[i] == Kind::Medium) as u8 as Real,
+        });
+        let pass = self.pass(scene, &scratch.correction);
+        let (records, form) = (&self.continuity_in, self.continuity_form);
+        par_map(&mut scratch.drho, |i| {
+            if !kind[i].moves() {
+                0.0
+            } else {
+                form.continuity(&pass, records, lists, i)
+            }
+        });
+    }
+}
