@@ -4,6 +4,7 @@
 # scenes at their check sizes, and hashes timeseries.csv, the last VTU snapshot, variants.csv
 # and the bench scenes' state. Compares with scripts/same-bytes.sha256, or writes it.
 # usage: scripts/same-bytes.sh [--write] [BIN]   (BIN defaults to target/release/sphpms)
+#        ONLY=REGEX scripts/same-bytes.sh [BIN]  prints the hashes of the matching jobs only
 # Runs two jobs at a time on one thread each (results are the same on any thread count);
 # about 15 minutes on 2 cores.
 set -euo pipefail
@@ -23,12 +24,22 @@ for f in scenarios/*.toml; do
   esac
 done
 jobs+=("compare-variants resting-body")
+for scene in water soil soil-body water-box soil-box plane-water plane-water-box plane-soil-box; do
+  for size in 3000 20000 200000; do jobs+=("bench-digest $scene $size 12"); done
+done
+if [[ -n "${ONLY:-}" ]]; then
+  mapfile -t jobs < <(printf '%s\n' "${jobs[@]}" | grep -E -- "$ONLY")
+fi
 printf '%s\n' "${jobs[@]}" | awk '{print NR "\t" $0}' > "$work/jobs"
 run() {
   local n=$1; shift
   local out="$work/$n" quiet=()
   [[ $1 == scenario ]] && quiet=(--quiet)
   mkdir -p "$out"
+  if [[ $1 == bench-digest ]]; then
+    "$bin" --threads 2 "$@" > "$out/digest" 2> "$out.log" || echo "exit $? : $*" >> "$out.log"
+    return
+  fi
   "$bin" --threads 1 "$@" --out "$out" "${quiet[@]}" > "$out.log" 2>&1 || echo "exit $? : $*" >> "$out.log"
 }
 export -f run; export bin work
@@ -43,15 +54,13 @@ sed 's/\t/ /' "$work/jobs" | xargs -P 2 -L 1 bash -c 'run "$@"' _
       last=$(ls "$d"/particles_*.vtu | sort | tail -1)
       echo "$cmd :: $last $(sha256sum "$last" | cut -c1-16)"
     done)
+    [[ -f "$out/digest" ]] && echo "bench-digest :: $(cat "$out/digest")"
     grep -h "^exit" "$out.log" | sed "s|^|$cmd :: |" || true
   done < "$work/jobs"
-  for scene in water soil soil-body water-box soil-box plane-water plane-water-box plane-soil-box; do
-    for size in 3000 20000 200000; do
-      echo "bench-digest :: $("$bin" --threads 2 bench-digest "$scene" "$size" 12)"
-    done
-  done
 } > "$work/hashes"
-if [[ $write == 1 ]]; then
+if [[ -n "${ONLY:-}" ]]; then
+  cat "$work/hashes"
+elif [[ $write == 1 ]]; then
   cp "$work/hashes" "$list"
   echo "wrote $list ($(wc -l < "$list") lines)"
 elif diff "$list" "$work/hashes"; then

@@ -10,6 +10,7 @@ mod docs_pages;
 mod fuzz_input;
 mod gradient_correction;
 mod kernel;
+mod layers;
 mod lattice;
 mod lost_particles;
 mod neighbors;
