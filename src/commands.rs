@@ -347,6 +347,10 @@ fn run_scenario(
             }
             crate::say!("{}", runner::timing_line(&r.summary.timing));
             crate::say!("outputs in {}", out.display());
+            if r.summary.status.starts_with("unstable") {
+                // Completed, but the energy rose (runner::ENERGY_RISE_LIMIT): not a result.
+                return ExitCode::from(4);
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -46,7 +46,10 @@ pub fn run_all(
         };
         crate::note!("variant {} ...", v.name);
         let (summary, series, status) = match runner::run(&loaded, &opts) {
-            Ok(r) => (r.summary, r.series, "completed".to_string()),
+            Ok(r) => {
+                let status = r.summary.status.clone();
+                (r.summary, r.series, status)
+            }
             Err(runner::RunError::BlowUp { message, .. }) => {
                 rows.push(VariantRow {
                     variant: v.name.into(),

@@ -17,6 +17,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
+/// A completed run whose mechanical energy rose above its start by more than this fraction of
+/// the energy scale (moving mass × |g| × height) ends `unstable`: a closed scene only
+/// dissipates, so the rise is numerical (the stability matrix's criterion).
+pub const ENERGY_RISE_LIMIT: f64 = 0.01;
+
 /// How a run is driven.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
@@ -323,6 +328,13 @@ fn finish(
     };
     metrics.extend(energy_metrics(&run.series, solver));
     metrics.extend(particle_metrics(solver));
+    let status = match energy_rise(&run.series, solver) {
+        Some(rise) if outcome.is_ok() => {
+            crate::note!("warning: {}: {rise}", run.file);
+            format!("unstable: {rise}")
+        }
+        _ => status,
+    };
     for m in metrics.values_mut() {
         m.unit = units::unit(&m.unit, solver.scene.dimension);
     }
@@ -347,6 +359,27 @@ fn finish(
                 .unwrap_or_else(|| "(nowhere)".into()),
         }),
     }
+}
+
+/// The rise of the mechanical energy above its start, said as the warning and status of an
+/// unstable run, if it passed [`ENERGY_RISE_LIMIT`] of the energy scale.
+fn energy_rise(series: &TimeSeries, solver: &Solver) -> Option<String> {
+    let e = series.column(&units::column("energy_J", solver.scene.dimension))?;
+    let t = series.column("time_s")?;
+    let e0 = *e.first()?;
+    let scale = energy::energy_scale(solver, e0);
+    let first = e.iter().position(|&v| v - e0 > ENERGY_RISE_LIMIT * scale)?;
+    let (k, top) = e
+        .iter()
+        .enumerate()
+        .fold((0, e0), |b, (k, &v)| if v > b.1 { (k, v) } else { b });
+    Some(format!(
+        "the mechanical energy rose above its start by more than {:.0} % of the energy scale (moving mass x |g| x height) from t = {:.4} s, by {:.1} % at most (t = {:.4} s); a closed scene only dissipates",
+        100.0 * ENERGY_RISE_LIMIT,
+        t[first],
+        100.0 * (top - e0) / scale,
+        t[k]
+    ))
 }
 
 /// The particle counts of the summary.

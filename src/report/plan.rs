@@ -323,12 +323,18 @@ pub fn stability() -> Vec<Case> {
     for speed in [10.0, 30.0] {
         for variant in ["paper", "recommended"] {
             v.push(Case {
-                group: "high-speed impact (body dropped into the bed, dd 0.15 m, 0.5 s)".into(),
+                group: "high-speed impact (body dropped into the bed, dd 0.15 m, 0.5 s, domain 16 m tall)".into(),
                 label: format!("{speed} m/s ({variant})"),
                 spec: body(
                     format!("v{speed}"),
                     variant,
-                    vec![s("bodies.0.velocity", format!("[0.0,-{speed},0.0]"))],
+                    // A domain 16 m tall: sand splashed up at the impact's speed stays in it for
+                    // the 0.5 s (v t - g t²/2 = 13.8 m at 30 m/s), so the case measures the
+                    // impact, not the domain's top.
+                    vec![
+                        s("bodies.0.velocity", format!("[0.0,-{speed},0.0]")),
+                        "domain.max=[0.6,16.0,2.5]".into(),
+                    ],
                 ),
             });
         }

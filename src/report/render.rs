@@ -413,7 +413,7 @@ pub fn classify(r: &SavedRun) -> (&'static str, String) {
             "stopped",
             r.summary.status.trim_start_matches("stopped: ").to_string(),
         )
-    } else if rise.is_nan() || rise > 0.01 {
+    } else if rise.is_nan() || rise > crate::runner::ENERGY_RISE_LIMIT {
         (
             "unstable",
             format!(

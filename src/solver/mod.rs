@@ -94,7 +94,15 @@ pub struct SolverConfig {
     pub relaxation_time: Real,
     /// A medium particle leaving the domain: a blow-up, or excluded (`Kind::Lost`).
     pub lost_particles: LostParticles,
+    /// Excluded particles beyond which the run stops: [`BULK_SPILL`] of the medium particles
+    /// the scene starts with.
+    pub lost_limit: usize,
 }
+
+/// Under `lost_particles = "exclude"` a run stops (exit 3) once more than this fraction of its
+/// medium particles has left the domain: a stray grain is excluded, a bulk spill is a run that
+/// no longer measures its scene.
+pub const BULK_SPILL: Real = 0.01;
 
 /// The per-particle arrays a step computes before it reads them.
 #[derive(Default)]
@@ -132,7 +140,7 @@ pub struct Solver {
 impl SolverConfig {
     /// The numerics of `n` for a scene of medium `medium` (the runaway limit defaults to the
     /// medium's signal speed).
-    pub fn new(medium: Medium, n: &Numerics) -> Self {
+    pub fn new(medium: Medium, n: &Numerics, medium_particles: usize) -> Self {
         let signal = match medium {
             Medium::Water(w) => w.eos.c0,
             Medium::Soil(s) => s.wave_speed,
@@ -143,6 +151,7 @@ impl SolverConfig {
             max_speed: n.max_speed.unwrap_or(signal),
             relaxation_time: n.relaxation_time,
             lost_particles: n.lost_particles,
+            lost_limit: (BULK_SPILL * medium_particles as Real).floor() as usize,
         }
     }
 }
@@ -161,7 +170,13 @@ impl Solver {
             (None, Some(s)) => Medium::Soil(s),
             _ => return Err("the scene needs exactly one medium material (water or soil)".into()),
         };
-        let config = SolverConfig::new(medium, n);
+        let medium_particles = scene
+            .particles
+            .kind
+            .iter()
+            .filter(|&&k| k == Kind::Medium)
+            .count();
+        let config = SolverConfig::new(medium, n, medium_particles);
         if scene.particles.len() > crate::neighbors::verlet_list::MAX_PARTICLES {
             return Err(format!(
                 "key `numerics.spacing`: {} particles, more than the {} a scene can hold",
@@ -406,7 +421,7 @@ impl Solver {
                 self.clock.time += dt;
                 self.clock.steps += 1;
             }
-            Stage::ExcludeLeaving => self.exclude_leaving(),
+            Stage::ExcludeLeaving => self.exclude_leaving()?,
             Stage::Checks => timestep::check(
                 &scene.particles,
                 &scene.domain,
@@ -467,8 +482,9 @@ impl Solver {
     /// Stage 8 under `lost_particles = "exclude"`: every medium particle outside the domain
     /// (with finite fields: a NaN is still a blow-up) becomes `Kind::Lost`, parked at rest at
     /// the nearest point of the domain, and the lists are rebuilt without it. As in
-    /// DualSPHysics's excluded particles, the run goes on without it.
-    fn exclude_leaving(&mut self) {
+    /// DualSPHysics's excluded particles, the run goes on without it, unless more than
+    /// [`BULK_SPILL`] of the medium has left: then the run stops.
+    fn exclude_leaving(&mut self) -> Result<(), BlowUp> {
         let p = &self.scene.particles;
         let domain = &self.scene.domain;
         let leaving = |i: usize| {
@@ -480,7 +496,7 @@ impl Solver {
                 && !domain.contains(&p.pos[i])
         };
         if par_min(p.len(), |i| if leaving(i) { 0 } else { 1 }) == 1 {
-            return;
+            return Ok(());
         }
         let mut gone: Vec<usize> = (0..p.len()).filter(|&i| leaving(i)).collect();
         gone.sort_by_key(|&i| p.id[i]);
@@ -497,6 +513,22 @@ impl Solver {
             p.pos[i] = domain.clamp(&p.pos[i]);
         }
         self.resort(false);
+        let lost = self.excluded.len();
+        if lost <= self.config.lost_limit {
+            return Ok(());
+        }
+        let last = self.excluded[lost - 1];
+        Err(BlowUp {
+            step: self.clock.steps,
+            time: self.clock.time,
+            id: last.id,
+            pos: last.pos,
+            what: format!(
+                "left the domain, the {lost}th medium particle to leave: more than {} % of the medium ({} particles) is out of the domain, a bulk spill (numerics.lost_particles = \"exclude\" takes out stray particles only)",
+                100.0 * BULK_SPILL,
+                self.config.lost_limit
+            ),
+        })
     }
 
     /// Signal speed `c + |v|` of particle `i` for the CFL step (m/s; 0 for a wall). A body

@@ -49,7 +49,12 @@ fn modules_import_only_the_layers_below_them() {
     let mut up = Vec::new();
     for f in &files {
         let rel = f.strip_prefix(&src).unwrap();
-        let first = rel.components().next().unwrap().as_os_str().to_string_lossy();
+        let first = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy();
         let module = first.trim_end_matches(".rs").to_string();
         let Some(own) = layer(&module) else {
             assert!(
@@ -74,19 +79,33 @@ fn modules_import_only_the_layers_below_them() {
         }
     }
     assert!(checked > 100, "only {checked} crate paths found");
-    assert!(up.is_empty(), "imports that run up the layers:\n{}", up.join("\n"));
+    assert!(
+        up.is_empty(),
+        "imports that run up the layers:\n{}",
+        up.join("\n")
+    );
 }
 
 /// The stage names of the method page's table, in its order.
 fn documented_stages() -> Vec<String> {
-    let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/method.md"))
-        .unwrap();
-    let section = page.split("## The step").nth(1).expect("a section `The step`");
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/method.md")).unwrap();
+    let section = page
+        .split("## The step")
+        .nth(1)
+        .expect("a section `The step`");
     let section = section.split("\n## ").next().unwrap();
     section
         .lines()
         .filter(|l| l.starts_with("| ") && !l.starts_with("| #") && !l.starts_with("| ---"))
-        .map(|l| l.split('|').nth(2).unwrap().trim().trim_matches('`').to_string())
+        .map(|l| {
+            l.split('|')
+                .nth(2)
+                .unwrap()
+                .trim()
+                .trim_matches('`')
+                .to_string()
+        })
         .collect()
 }
 

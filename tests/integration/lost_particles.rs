@@ -71,3 +71,33 @@ fn an_excluded_particle_is_parked_at_rest_and_no_ones_neighbour() {
     let water_after = p.mass.iter().sum::<f64>();
     assert!((water_after - water_before).abs() < 1e-12 * water_before);
 }
+
+/// Lifts the `n` highest water particles of the plane dam break just above the domain's top.
+fn spilled(n: usize) -> (Solver, usize) {
+    let (mut s, _) = lifted(LostParticles::Exclude);
+    let p = &mut s.scene.particles;
+    let mut water: Vec<usize> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Medium)
+        .collect();
+    let medium = water.len();
+    water.sort_by(|&a, &b| p.pos[b].y.total_cmp(&p.pos[a].y));
+    for &k in &water[..n] {
+        p.pos[k].y = s.scene.domain.max.y + 1e-3;
+    }
+    (s, medium)
+}
+
+#[test]
+fn a_bulk_spill_stops_the_run_where_a_stray_particle_is_excluded() {
+    // Up to 1 % of the medium leaving is excluded and the run goes on.
+    let (_, medium) = spilled(1);
+    let limit = medium / 100;
+    let (mut s, _) = spilled(limit);
+    s.step(1.0).unwrap();
+    assert_eq!(s.excluded.len(), limit);
+    // One more is a bulk spill: the run stops and says so.
+    let (mut s, _) = spilled(limit + 1);
+    let e = s.step(1.0).expect_err("a bulk spill stops the run");
+    assert!(e.what.contains("bulk spill"), "{e}");
+    assert_eq!(s.excluded.len(), limit + 1);
+}
