@@ -60,6 +60,16 @@ pub fn load_str(
     for s in sets {
         // `variant=NAME` is what `--variant NAME` becomes: the variant of every body.
         if let Some(v) = s.strip_prefix("variant=") {
+            // An unknown name is bad input whatever the scene, with or without bodies.
+            if crate::rigid::Variant::by_name(v).is_none() {
+                return Err(InputError::new(
+                    file,
+                    format!(
+                        "--variant {v}: unknown PMS variant (known: {})",
+                        crate::rigid::Variant::names().join(", ")
+                    ),
+                ));
+            }
             overrides::set_variant(&mut value, v);
             continue;
         }

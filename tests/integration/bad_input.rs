@@ -71,6 +71,17 @@ fn unknown_name_of_a_choice() {
 }
 
 #[test]
+fn an_unknown_variant_is_bad_input_with_or_without_bodies() {
+    for name in ["dam-break", "resting-body"] {
+        let f = scenario_path(name).display().to_string();
+        expect_error(
+            &["scenario", &f, "--quiet", "--variant", "foo"],
+            &[&f, "--variant foo", "unknown PMS variant", "recommended"],
+        );
+    }
+}
+
+#[test]
 fn non_positive_density_and_spacing() {
     let f = scenario_path("dam-break").display().to_string();
     expect_error(
