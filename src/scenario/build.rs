@@ -54,10 +54,70 @@ pub struct Scene {
     pub medium_left_out: usize,
 }
 
-/// Whether `x` lies within half a spacing `dx` of the box of `b` (a block's site there is left
-/// empty: the body takes the place of the medium).
-fn near_body(x: &Vec3, b: &schema::Body, dx: Real) -> bool {
-    (0..3).all(|a| (x[a] - b.center[a]).abs() < 0.5 * (b.size[a] + dx) * (1.0 - 1e-9))
+/// Where a body's particles stand: `n[a]` sites along each axis, a spacing apart, centred on
+/// `centre`.
+#[derive(Clone, Copy, Debug)]
+struct BodySites {
+    centre: Vec3,
+    n: [usize; 3],
+}
+
+impl BodySites {
+    /// The sites of body `b`: `size / Δd` of them along each axis (at least one), centred on the
+    /// body's centre moved onto the lattice of the cubic block its box overlaps most (by less
+    /// than half a spacing along each axis; not at all when it is on that lattice to round-off
+    /// or overlaps no cubic block). On the block's lattice the body's particles stand on the
+    /// block's sites, so that the medium left around them is a spacing away on every side,
+    /// wherever the user put the box; off it, the gap would be between 1 and 2 spacings, and
+    /// different on opposite faces.
+    fn of(b: &schema::Body, blocks: &[schema::Block], dx: Real) -> Self {
+        let n: [usize; 3] = std::array::from_fn(|a| count(b.size[a], dx).max(1));
+        let mut centre = v3(&b.center);
+        let half = |a: usize| 0.5 * n[a] as Real * dx;
+        let overlap = |blk: &schema::Block| {
+            (0..3)
+                .map(|a| {
+                    let lo = blk.min[a].max(centre[a] - half(a));
+                    let hi = blk.max[a].min(centre[a] + half(a));
+                    (hi - lo).max(0.0)
+                })
+                .product::<Real>()
+        };
+        let host = blocks
+            .iter()
+            .filter(|blk| blk.lattice == schema::Lattice::Cubic && overlap(blk) > 0.0)
+            .max_by(|x, y| overlap(x).total_cmp(&overlap(y)));
+        if let Some(blk) = host {
+            for a in 0..3 {
+                // The body's first site in units of Δd from the block's first site.
+                let u = (centre[a] - half(a) - blk.min[a]) / dx;
+                let off = u - u.round();
+                if off.abs() > 1e-9 {
+                    centre[a] -= off * dx;
+                }
+            }
+        }
+        Self { centre, n }
+    }
+
+    /// Whether `x` lies within half a spacing of the sites' box (a block's site there is left
+    /// empty: the body takes the place of the medium).
+    fn near(&self, x: &Vec3, dx: Real) -> bool {
+        (0..3).all(|a| {
+            (x[a] - self.centre[a]).abs() < 0.5 * (self.n[a] as Real * dx + dx) * (1.0 - 1e-9)
+        })
+    }
+
+    /// The position of site `(i, j, k)`.
+    fn site(&self, [i, j, k]: [usize; 3], dx: Real) -> Vec3 {
+        let n = &self.n;
+        let off = Vec3::new(
+            i as Real + 0.5 - 0.5 * n[0] as Real,
+            j as Real + 0.5 - 0.5 * n[1] as Real,
+            k as Real + 0.5 - 0.5 * n[2] as Real,
+        );
+        self.centre + off * dx
+    }
 }
 
 /// The water material's model, if the scene has one.
@@ -122,6 +182,11 @@ fn add_blocks(
     gravity: Vec3,
 ) -> Result<usize, String> {
     let (dx, dim) = (s.numerics.spacing, s.dimension);
+    let bodies: Vec<BodySites> = s
+        .bodies
+        .iter()
+        .map(|b| BodySites::of(b, &s.blocks, dx))
+        .collect();
     let mut medium_left_out = 0;
     for b in &s.blocks {
         let mat = s
@@ -133,7 +198,7 @@ fn add_blocks(
         let top = hi.y;
         let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic, dim);
         for x in sites {
-            if s.bodies.iter().any(|body| near_body(&x, body, dx)) {
+            if bodies.iter().any(|body| body.near(&x, dx)) {
                 medium_left_out += 1;
                 continue;
             }
@@ -213,8 +278,7 @@ fn add_bodies(
     for (bi, b) in s.bodies.iter().enumerate() {
         let mat = material_names.len() as u16;
         material_names.push(b.name.clone());
-        let n: Vec<usize> = (0..3).map(|a| count(b.size[a], dx).max(1)).collect();
-        let centre = v3(&b.center);
+        let sites = BodySites::of(b, &s.blocks, dx);
         let first = p.len() as u32;
         let variant = Variant::by_name(&b.variant).ok_or("unknown variant")?;
         // The reference density of the body's particles in the passes (`Coupling`).
@@ -222,15 +286,11 @@ fn add_bodies(
             Coupling::Seed => b.density,
             Coupling::Interface => medium_rho,
         };
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    let off = Vec3::new(
-                        i as Real + 0.5 - 0.5 * n[0] as Real,
-                        j as Real + 0.5 - 0.5 * n[1] as Real,
-                        k as Real + 0.5 - 0.5 * n[2] as Real,
-                    );
-                    let (x, m) = (centre + off * dx, site_mass(pair_density, dx, dim));
+        let m = site_mass(pair_density, dx, dim);
+        for k in 0..sites.n[2] {
+            for j in 0..sites.n[1] {
+                for i in 0..sites.n[0] {
+                    let x = sites.site([i, j, k], dx);
                     p.push(Kind::Body, mat, bi as u32, x, pair_density, m, 0.0);
                 }
             }

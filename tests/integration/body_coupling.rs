@@ -1,6 +1,7 @@
 //! The medium's force on a body (the interface coupling, `rigid::variants::Coupling`): a box
 //! held at rest in a medium at rest feels the weight of the medium it displaces, `ρ_m g V`,
 //! whatever its own density (Archimedes); the seed's coupling does not.
+use sphpms::particles::Kind;
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
@@ -292,4 +293,90 @@ fn the_floating_observer_predicts_archimedes_level_and_draft() {
         "water on the box: {on_top} kg"
     );
     assert_eq!(metric("medium_left_out"), 400.0);
+}
+
+/// Water at rest in a plane tank 0.2 m wide, 0.12 m deep (Δd 5 mm, the default h = 1.2 Δd and
+/// cubic spline); a held box `w` x `h` particles with its centre 60 mm under the surface,
+/// moved by `shift` spacings along x and y.
+fn plane_tank(w: usize, h: usize, shift: f64) -> String {
+    let dx = 0.005;
+    format!(
+        r#"
+name = "held-box-plane"
+description = "a box held at rest in hydrostatic water (plane)"
+dimension = 2
+gravity = [0.0, -9.81]
+[numerics]
+spacing = {dx}
+end_time = 0.45
+output_interval = 0.01
+relaxation_time = 0.15
+[domain]
+min = [-0.03, -0.03]
+max = [0.23, 0.17]
+[[materials]]
+model = "water"
+name = "water"
+density = 1000.0
+sound_speed = 15.0
+[[blocks]]
+name = "water"
+material = "water"
+min = [0.0, 0.0]
+max = [0.2, 0.12]
+hydrostatic = true
+[[bodies]]
+name = "box"
+center = [{cx}, {cy}]
+size = [{sx}, {sy}]
+density = 1000.0
+variant = "recommended"
+held = true
+[[walls]]
+min = [0.0, 0.0]
+max = [0.2, 0.16]
+layers = 3
+open = ["+y"]
+"#,
+        cx = 0.1 + shift * dx,
+        cy = 0.06 + shift * dx,
+        sx = w as f64 * dx,
+        sy = h as f64 * dx,
+    )
+}
+
+/// The smallest distance between a body particle and a medium particle (m).
+fn starting_gap(s: &Solver) -> f64 {
+    let p = &s.scene.particles;
+    let of = |k: Kind| (0..p.len()).filter(move |&i| p.kind[i] == k);
+    of(Kind::Body)
+        .flat_map(|b| of(Kind::Medium).map(move |m| (p.pos[b] - p.pos[m]).norm()))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_held_box_anywhere_on_the_lattice_feels_archimedes_force_in_a_plane_tank() {
+    // Boxes 6, 10 and 16 particles wide, centred on the lattice's sites, a quarter and half a
+    // spacing off them: the body's particles stand on the water's lattice wherever the box
+    // is put, so the medium starts a spacing away on every side and the force is the same.
+    for (w, h) in [(6, 4), (10, 5), (16, 8)] {
+        for shift in [0.0, 0.25, 0.5] {
+            let text = plane_tank(w, h, shift);
+            let (sc, _) = scenario::load_str(&text, "held-box-plane", &[]).unwrap();
+            let s = Solver::from_scenario(&sc).unwrap();
+            let gap = starting_gap(&s) / sc.numerics.spacing;
+            assert!(
+                (gap - 1.0).abs() < 0.1,
+                "box {w} x {h}, shift {shift}: starting gap {gap} spacings"
+            );
+            // The plane's ρ g V per metre of depth: `held_force` takes Δd³ for V, so the
+            // medium's density is given per Δd.
+            let f = held_force(&text, &[], 1000.0 / sc.numerics.spacing, 0.15);
+            println!("box {w} x {h}, shift {shift}: force / (rho_w g V) = {f:.5}");
+            assert!(
+                (f - 1.0).abs() < 0.02,
+                "box {w} x {h}, shift {shift}: force {f} x Archimedes'"
+            );
+        }
+    }
 }
