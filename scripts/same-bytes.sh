@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Byte-identity check for changes of structure: runs every canonical scenario at its default
 # resolution (the impacts to 1 s: at Δd 0.15 m their tanks leave the domain), compare-variants resting-body and the bench's
-# scenes at their check sizes, and hashes timeseries.csv, the last VTU snapshot, variants.csv
-# and the bench scenes' state. Compares with scripts/same-bytes.sha256, or writes it.
+# scenes at their check sizes, and hashes timeseries.csv, the last VTU snapshot and the bench
+# scenes' state (not variants.csv: it holds wall times, and its drift columns come from the
+# hashed time series). Compares with scripts/same-bytes.sha256, or writes it.
 # usage: scripts/same-bytes.sh [--write] [BIN]   (BIN defaults to target/release/sphpms)
 #        ONLY=REGEX scripts/same-bytes.sh [BIN]  prints the hashes of the matching jobs only
 # Runs two jobs at a time on one thread each (results are the same on any thread count);
@@ -47,7 +48,7 @@ sed 's/\t/ /' "$work/jobs" | xargs -P 2 -L 1 bash -c 'run "$@"' _
 {
   while IFS=$'\t' read -r n cmd; do
     out="$work/$n"
-    (cd "$out" && find . -name timeseries.csv -o -name variants.csv | sort | while read -r f; do
+    (cd "$out" && find . -name timeseries.csv | sort | while read -r f; do
       echo "$cmd :: $f $(sha256sum "$f" | cut -c1-16)"
     done
     for d in $(find . -name particles.pvd -printf '%h\n' | sort); do
