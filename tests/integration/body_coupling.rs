@@ -380,3 +380,30 @@ fn a_held_box_anywhere_on_the_lattice_feels_archimedes_force_in_a_plane_tank() {
         }
     }
 }
+
+#[test]
+fn a_held_box_off_the_lattice_feels_the_same_force_in_a_water_slab_and_in_sand() {
+    // The boxes of the two tests above moved a quarter and half a spacing along x and y: their
+    // particles are put back on the medium's lattice, so the force is that of the box on it
+    // (water 1.000, sand with the Bonet & Lok correction 1.010-1.011).
+    for shift in [0.25, 0.5] {
+        let (x, y) = (0.075 + shift * 0.005, 0.055 + shift * 0.005);
+        let f = held_force(
+            WATER_TANK,
+            &[format!("bodies.0.center=[{x},{y},0.02]")],
+            1000.0,
+            0.1,
+        );
+        println!("water, shift {shift}: force / (rho_w g V) = {f:.5}");
+        assert!((f - 1.0).abs() < 0.02, "water, shift {shift}: force {f}");
+        let (x, y) = (0.1 + shift * 0.01, 0.06 + shift * 0.01);
+        let f = held_force(
+            SOIL_BED,
+            &[format!("bodies.0.center=[{x},{y},0.03]")],
+            1800.0,
+            0.1,
+        );
+        println!("sand, shift {shift}: force / (rho_s g V) = {f:.5}");
+        assert!((f - 1.0).abs() < 0.02, "sand, shift {shift}: force {f}");
+    }
+}
