@@ -168,6 +168,11 @@ pub struct SweepArgs {
     /// A CSV file of cases instead of grids: a header of keys, then one row of values per run.
     #[arg(long, value_name = "FILE")]
     pub cases: Option<PathBuf>,
+    /// An ensemble of N runs instead of grids: `numerics.seed` = 1..N, the medium's starting
+    /// positions moved by `numerics.jitter` (0.1 of a spacing unless --set gives it); the
+    /// spread of every metric goes to ensemble.csv.
+    #[arg(long, value_name = "N")]
+    pub ensemble: Option<usize>,
     /// Override a parameter of every run: dotted.key=value (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
@@ -177,7 +182,8 @@ pub struct SweepArgs {
     /// Metrics of summary.json to tabulate and plot (default: all).
     #[arg(long, value_delimiter = ',', value_name = "M1,M2,...")]
     pub metrics: Vec<String>,
-    /// Name of the sweep's folder (default: the scenario and the swept keys).
+    /// Name of the sweep's folder (default: the scenario and the swept keys, or
+    /// SCENARIO-ensemble).
     #[arg(long)]
     pub name: Option<String>,
 }

@@ -228,13 +228,25 @@ fn sweep_of(args: &SweepArgs) -> Result<crate::sweep::Sweep, String> {
     if let Some(v) = &args.variant {
         sets.push(format!("variant={v}"));
     }
+    let (mut grids, mut name) = (args.grids.clone(), args.name.clone());
+    if let Some(n) = args.ensemble {
+        if !grids.is_empty() || args.cases.is_some() {
+            return Err("give one of --ensemble, --grid and --cases".into());
+        }
+        let (grid, jitter) = crate::sweep::ensemble_grid(n)?;
+        grids.push(grid);
+        if !sets.iter().any(|s| s.starts_with("numerics.jitter=")) {
+            sets.push(jitter);
+        }
+        name.get_or_insert_with(|| crate::sweep::ensemble_name(&args.scenario));
+    }
     let s = crate::sweep::Sweep::new(
         &args.scenario,
-        &args.grids,
+        &grids,
         args.cases.as_deref(),
         &sets,
         &args.metrics,
-        args.name.as_deref(),
+        name.as_deref(),
     )?;
     s.check()?;
     Ok(s)

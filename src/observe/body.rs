@@ -196,6 +196,45 @@ impl Observer for BodyObserver {
             .map(|(&t, _)| t)
             .unwrap_or(Real::NAN);
         m.insert(key("contact_time"), Metric::new(first, "s", "first output time a medium particle is within the kernel support of the body (NaN: never)"));
+        let last = |c: &str| {
+            series
+                .column(&self.col(c))
+                .and_then(|v| v.last().copied())
+                .unwrap_or(Real::NAN)
+        };
+        for (a, name) in ["dx_m", "dy_m", "dz_m"]
+            .iter()
+            .zip(["final_dx", "final_dy", "final_dz"])
+        {
+            let what = format!("displacement of the centre along {} at the end", &a[1..2]);
+            m.insert(key(name), Metric::new(last(a), "m", &what));
+        }
+        let topple = toppling(last("axis_x"));
+        m.insert(key("topple"), Metric::new(topple, "-", "direction of toppling at the end: +1 forwards (the long axis leans towards +x), -1 backwards, 0 upright (|axis_x| <= 0.1)"));
+        let signed = tilt.last().copied().unwrap_or(Real::NAN) * last("axis_x").signum();
+        m.insert(key("final_tilt_signed"), Metric::new(signed, "deg", "the final tilt, positive when the long axis leans towards +x (forwards), negative towards -x"));
+        let t45 = t
+            .iter()
+            .zip(&tilt)
+            .find(|(_, &a)| a >= 45.0)
+            .map_or(Real::NAN, |(&t, _)| t);
+        m.insert(
+            key("time_to_45deg"),
+            Metric::new(
+                t45,
+                "s",
+                "first output time the tilt reaches 45 degrees (NaN: never)",
+            ),
+        );
+        let fx = series.column(&self.col("force_x_N")).unwrap_or_default();
+        let peak = fx.iter().fold(0.0, |m: Real, f| m.max(f.abs()));
+        m.insert(key("max_force_x"), Metric::new(peak, "N", "largest |x component| over the output rows of the net pair force on the body (medium and walls)"));
+        let impulse: Real = t
+            .windows(2)
+            .zip(fx.windows(2))
+            .map(|(t, f)| 0.5 * (f[0] + f[1]) * (t[1] - t[0]))
+            .sum();
+        m.insert(key("impulse_x"), Metric::new(impulse, "N s", "time integral of that force's x component over the run (trapezoids over the output rows)"));
         if let Some(dir) = out {
             let panel = |what: &str, label: &str| Panel {
                 title: format!("{} ({variant})", self.name),
@@ -228,5 +267,16 @@ impl Observer for BodyObserver {
             )?;
         }
         Ok(m)
+    }
+}
+
+/// +1 when the long axis leans towards +x by more than 0.1 (of a unit vector), -1 towards -x, 0
+/// upright; NaN without an axis.
+pub fn toppling(axis_x: Real) -> Real {
+    match axis_x {
+        a if a > 0.1 => 1.0,
+        a if a < -0.1 => -1.0,
+        a if a.is_finite() => 0.0,
+        _ => Real::NAN,
     }
 }

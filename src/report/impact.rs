@@ -50,12 +50,7 @@ pub fn render(
                     .unwrap_or(f64::NAN)
             };
             let (t_contact, t_final) = (r.metric("body_contact_time"), r.metric("body_final_tilt"));
-            let toppled = match last("axis_x") {
-                a if a > 0.1 => "forwards (+x)",
-                a if a < -0.1 => "backwards (−x)",
-                a if a.is_finite() => "upright",
-                _ => "-",
-            };
+            let toppled = direction(crate::observe::body::toppling(last("axis_x")));
             let (i, j) = (
                 phis.iter().position(|&p| p == c.phi).unwrap_or(0),
                 youngs.iter().position(|&e| e == c.young).unwrap_or(0),
@@ -183,4 +178,14 @@ pub fn render(
         },
     ));
     Ok(items)
+}
+
+/// The words for a toppling direction of `observe::body::toppling`.
+pub fn direction(topple: f64) -> &'static str {
+    match topple {
+        t if t > 0.5 => "forwards (+x)",
+        t if t < -0.5 => "backwards (−x)",
+        0.0 => "upright",
+        _ => "-",
+    }
 }

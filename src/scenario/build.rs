@@ -197,11 +197,13 @@ fn add_blocks(
         let (lo, hi) = (v3(&b.min), v3(&b.max));
         let top = hi.y;
         let (sites, volume) = lattice_sites(b.lattice, lo, hi, dx, domain.periodic, dim);
-        for x in sites {
-            if bodies.iter().any(|body| body.near(&x, dx)) {
+        for site in sites {
+            if bodies.iter().any(|body| body.near(&site, dx)) {
                 medium_left_out += 1;
                 continue;
             }
+            // The state below is that of the moved position.
+            let x = site + jitter(&s.numerics, p.len(), dim) * dx;
             let (rho, pressure, stress) = match (water, soil) {
                 (Some(w), _) if b.hydrostatic => {
                     let ph = w.eos.rho0 * gravity.norm() * (top - x.y);
@@ -231,6 +233,27 @@ fn add_blocks(
         }
     }
     Ok(medium_left_out)
+}
+
+/// The offset (in spacings) of the starting position of the particle with id `id` from its
+/// lattice site: each axis of the scene uniform in `[-jitter, jitter)`, from `numerics.seed` and
+/// the id alone (splitmix64, Steele, Lea & Flood 2014), so the same on any number of threads.
+fn jitter(n: &schema::Numerics, id: usize, dim: u8) -> Vec3 {
+    if n.jitter == 0.0 {
+        return Vec3::zeros();
+    }
+    let mix = |mut z: u64| {
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    let base = mix(n.seed).wrapping_add(3 * id as u64);
+    let axis = |a: u64| {
+        let unit = (mix(base.wrapping_add(a)) >> 11) as Real / (1u64 << 53) as Real;
+        n.jitter * (2.0 * unit - 1.0)
+    };
+    Vec3::new(axis(0), axis(1), if dim == 3 { axis(2) } else { 0.0 })
 }
 
 /// The wall particles of every tank, of material `material` and density `rho`; returns each

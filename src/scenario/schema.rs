@@ -88,6 +88,16 @@ pub struct Numerics {
     /// bodies' pairs with the medium only) or "none".
     #[serde(default)]
     pub interface_correction: InterfaceCorrection,
+    /// The medium particles' starting positions moved off their lattice sites by up to this
+    /// fraction of the spacing along each axis, uniformly at random (-), so that an ensemble of
+    /// runs (`sweep --ensemble`) shows what the outcome owes to where the particles start;
+    /// at least 0 and below 0.5. 0 (default): on the lattice.
+    #[serde(default)]
+    pub jitter: f64,
+    /// Seed of that perturbation (a non-negative integer): the same seed, the same starting
+    /// positions, on any number of threads.
+    #[serde(default)]
+    pub seed: u64,
 }
 
 /// Which pairs the gradient correction acts on in a scene with interface-coupled bodies.

@@ -76,6 +76,12 @@ impl Scenario {
         if let Some(v) = n.max_speed {
             positive("numerics.max_speed", v)?;
         }
+        if !(n.jitter.is_finite() && (0.0..0.5).contains(&n.jitter)) {
+            return Err(format!(
+                "key `numerics.jitter` = {}: must be at least 0 and below 0.5 (a fraction of the spacing)",
+                n.jitter
+            ));
+        }
         finite3("gravity", &self.gravity)?;
         let d = &self.domain;
         ordered_box("domain", &d.min, &d.max)?;

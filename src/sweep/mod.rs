@@ -220,6 +220,34 @@ impl Sweep {
     }
 }
 
+/// The key an ensemble sweeps.
+pub const ENSEMBLE_KEY: &str = "numerics.seed";
+/// The medium's starting perturbation of an ensemble's members unless the command line sets
+/// one (a fraction of the spacing): small against the kernel's support, large against
+/// round-off, so that what spreads is what the outcome owes to where the particles start.
+pub const ENSEMBLE_JITTER: f64 = 0.1;
+
+/// The grid of an ensemble of `n` members (`numerics.seed=1,...,n`) and its default jitter
+/// (`numerics.jitter=...`).
+pub fn ensemble_grid(n: usize) -> Result<(String, String), String> {
+    if n == 0 {
+        return Err("--ensemble 0: an ensemble needs at least 1 member".into());
+    }
+    let seeds: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
+    Ok((
+        format!("{ENSEMBLE_KEY}={}", seeds.join(",")),
+        format!("numerics.jitter={ENSEMBLE_JITTER}"),
+    ))
+}
+
+/// The default folder name of an ensemble of `scenario` (a name or a path).
+pub fn ensemble_name(scenario: &str) -> String {
+    let stem = Path::new(scenario)
+        .file_stem()
+        .map_or(scenario.to_string(), |s| s.to_string_lossy().into_owned());
+    format!("{stem}-ensemble")
+}
+
 /// The command line that makes the run of `spec` as the cache entry under `runs_root`.
 pub fn plan_line(runs_root: &Path, spec: &RunSpec) -> Result<String, String> {
     let dir = runs::run_dir(runs_root, spec)?;

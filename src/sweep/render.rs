@@ -33,7 +33,9 @@ fn number(v: &str) -> Option<f64> {
     v.trim().parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
-/// Writes `sweep.csv` and the figures into `dir`; run folders are given relative to `out`.
+/// Writes `sweep.csv` (a function of the runs' results alone), `sweep-timing.csv` (their wall
+/// times), for an ensemble `ensemble.csv`, and the figures into `dir`; run folders are given
+/// relative to `out`.
 pub fn write(
     sweep: &Sweep,
     runs: &[Option<SavedRun>],
@@ -42,33 +44,113 @@ pub fn write(
 ) -> Result<(), String> {
     crate::io::ensure_writable(dir, 0)?;
     let metrics = metrics(sweep, runs);
-    let mut csv: Vec<String> = sweep.keys.iter().map(|k| field(k)).collect();
-    csv.extend(metrics.iter().map(|m| field(m)));
-    csv.extend(["status".into(), "wall_s".into(), "run".into()]);
-    let mut text = csv.join(",") + "\n";
+    let keys: Vec<String> = sweep.keys.iter().map(|k| field(k)).collect();
+    let mut header = keys.clone();
+    header.extend(metrics.iter().map(|m| field(m)));
+    header.extend(["status".into(), "run".into()]);
+    let mut text = header.join(",") + "\n";
+    let mut timing = keys.join(",") + ",status,wall_s,run\n";
     for (values, run) in sweep.cases.iter().zip(runs) {
-        let mut row: Vec<String> = values.iter().map(|v| field(v)).collect();
-        match run {
+        let case: Vec<String> = values.iter().map(|v| field(v)).collect();
+        let mut row = case.clone();
+        let (status, wall, folder) = match run {
             Some(r) => {
                 row.extend(metrics.iter().map(|m| format!("{:e}", r.metric(m))));
-                row.push(field(&r.summary.status));
-                row.push(format!("{:.3}", r.summary.timing.wall_s));
                 let rel = r.dir.strip_prefix(out).unwrap_or(&r.dir);
-                row.push(field(&rel.display().to_string()));
+                (
+                    field(&r.summary.status),
+                    format!("{:.3}", r.summary.timing.wall_s),
+                    field(&rel.display().to_string()),
+                )
             }
             None => {
                 row.extend(metrics.iter().map(|_| "NaN".to_string()));
-                row.extend(["missing".into(), "NaN".into(), String::new()]);
+                ("missing".into(), "NaN".into(), String::new())
             }
-        }
+        };
+        row.extend([status.clone(), folder.clone()]);
         text += &(row.join(",") + "\n");
+        timing += &([case.join(","), status, wall, folder].join(",") + "\n");
     }
-    crate::io::atomic_write(&dir.join("sweep.csv"), text.as_bytes())
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    let save = |name: &str, text: &str| {
+        crate::io::atomic_write(&dir.join(name), text.as_bytes())
+            .map_err(|e| format!("{}: {e}", dir.join(name).display()))
+    };
+    save("sweep.csv", &text)?;
+    save("sweep-timing.csv", &timing)?;
+    if sweep.keys == [super::ENSEMBLE_KEY] {
+        save("ensemble.csv", &ensemble_table(&metrics, runs))?;
+    }
     for m in &metrics {
         figures(sweep, runs, m, dir)?;
     }
     Ok(())
+}
+
+/// The spread of each metric over an ensemble's finished members: their count, mean, sample
+/// standard deviation, smallest and largest (NaN members left out), and for a toppling
+/// direction (`*_topple`) how many toppled each way.
+fn ensemble_table(metrics: &[String], runs: &[Option<SavedRun>]) -> String {
+    let mut text = String::from("metric,members,mean,std,min,max,forwards,backwards,upright\n");
+    for m in metrics {
+        let v: Vec<f64> = runs
+            .iter()
+            .flatten()
+            .map(|r| r.metric(m))
+            .filter(|x| x.is_finite())
+            .collect();
+        let s = spread(&v);
+        let count = |want: f64| v.iter().filter(|&&x| x == want).count().to_string();
+        let ways = if m.ends_with("_topple") {
+            [count(1.0), count(-1.0), count(0.0)]
+        } else {
+            [String::new(), String::new(), String::new()]
+        };
+        text += &format!(
+            "{},{},{:e},{:e},{:e},{:e},{}\n",
+            field(m),
+            v.len(),
+            s.mean,
+            s.std,
+            s.min,
+            s.max,
+            ways.join(",")
+        );
+    }
+    text
+}
+
+/// Mean, sample standard deviation (0 for one value), smallest and largest of `v` (NaN if empty).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spread {
+    pub mean: f64,
+    pub std: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+pub fn spread(v: &[f64]) -> Spread {
+    if v.is_empty() {
+        return Spread {
+            mean: f64::NAN,
+            std: f64::NAN,
+            min: f64::NAN,
+            max: f64::NAN,
+        };
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let var = if v.len() > 1 {
+        v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    Spread {
+        mean,
+        std: var.sqrt(),
+        min: v.iter().copied().fold(f64::INFINITY, f64::min),
+        max: v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    }
 }
 
 /// The values of key `k` over the cases, in first-seen order.
@@ -163,4 +245,19 @@ fn figures(
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::spread;
+
+    #[test]
+    fn the_spread_of_a_sample() {
+        let s = spread(&[1.0, 2.0, 3.0, 6.0]);
+        assert_eq!((s.mean, s.min, s.max), (3.0, 1.0, 6.0));
+        // Σ (x - 3)² = 4 + 1 + 0 + 9 = 14 over 3.
+        assert!((s.std - (14.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(spread(&[2.5]).std, 0.0);
+        assert!(spread(&[]).mean.is_nan());
+    }
 }

@@ -8,6 +8,7 @@ mod conservation;
 mod determinism;
 mod docs_pages;
 mod energy_gain;
+mod ensemble;
 mod fuzz_input;
 mod gradient_correction;
 mod held_box;

@@ -1,5 +1,5 @@
 //! Parameter studies: a sweep run in one process and the same sweep's plan run by `xargs -P 2`
-//! then gathered give the same table and figures; two processes starting the same cache entry
+//! then gathered give the same table, byte for byte, and figures; two processes starting the same cache entry
 //! make it once; a case that blows up is a row; bad grids are input errors.
 use crate::common::{binary, temp_dir};
 use std::process::Command;
@@ -26,20 +26,6 @@ fn sphpms(args: &[&str]) -> std::process::Output {
         .env("RAYON_NUM_THREADS", "1")
         .output()
         .unwrap()
-}
-
-/// `sweep.csv` without its wall-time column (the one field that differs between two runs).
-fn without_wall_times(csv: &str) -> String {
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let k = header.iter().position(|c| *c == "wall_s").unwrap();
-    csv.lines()
-        .map(|l| {
-            let mut f: Vec<&str> = l.split(',').collect();
-            f.remove(k);
-            f.join(",")
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 #[test]
@@ -90,7 +76,15 @@ fn a_plan_run_by_xargs_gathers_to_the_sweep_of_one_process() {
     );
     let csv_a = std::fs::read_to_string(a.join("sweep.csv")).unwrap();
     let csv_b = std::fs::read_to_string(b.join("sweep.csv")).unwrap();
-    assert_eq!(without_wall_times(&csv_a), without_wall_times(&csv_b));
+    // A function of the runs alone: the wall times are in sweep-timing.csv.
+    assert_eq!(csv_a, csv_b);
+    let timing = std::fs::read_to_string(a.join("sweep-timing.csv")).unwrap();
+    assert_eq!(timing.lines().count(), 5);
+    assert!(timing
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",status,wall_s,run"));
     assert_eq!(csv_a.lines().count(), 5);
     assert!(!csv_a.contains("missing"));
     let mut figures = 0;
