@@ -242,9 +242,13 @@ pub fn ensemble_grid(n: usize) -> Result<(String, String), String> {
 
 /// The default folder name of an ensemble of `scenario` (a name or a path).
 pub fn ensemble_name(scenario: &str) -> String {
-    let stem = Path::new(scenario)
-        .file_stem()
-        .map_or(scenario.to_string(), |s| s.to_string_lossy().into_owned());
+    // A path's file stem; a name as it is (`impact-x1.2` keeps its `.2`).
+    let stem = match scenario.strip_suffix(".toml") {
+        Some(path) => Path::new(path)
+            .file_name()
+            .map_or(path.to_string(), |s| s.to_string_lossy().into_owned()),
+        None => scenario.to_string(),
+    };
     format!("{stem}-ensemble")
 }
 
@@ -282,4 +286,23 @@ pub fn run(sweep: &Sweep, out: &Path, render_only: bool) -> Result<PathBuf, Stri
     let dir = out.join("sweeps").join(&sweep.name);
     render::write(sweep, &runs, out, &dir)?;
     Ok(dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_ensembles_folder_is_named_after_its_scenario() {
+        assert_eq!(ensemble_name("impact-x1.2"), "impact-x1.2-ensemble");
+        assert_eq!(ensemble_name("cases/my-case.toml"), "my-case-ensemble");
+        assert!(ensemble_grid(0).is_err());
+        assert_eq!(
+            ensemble_grid(3).unwrap(),
+            (
+                "numerics.seed=1,2,3".to_string(),
+                "numerics.jitter=0.1".to_string()
+            )
+        );
+    }
 }
