@@ -98,18 +98,9 @@ pub fn render(
                     .map(|(p, _)| (p[0], p[2]))
                     .collect();
                 if !body.is_empty() {
-                    let (x0, x1, z0, z1) = body.iter().fold(
-                        (
-                            f64::INFINITY,
-                            f64::NEG_INFINITY,
-                            f64::INFINITY,
-                            f64::NEG_INFINITY,
-                        ),
-                        |(a, b, c, d), p| (a.min(p.0), b.max(p.0), c.min(p.1), d.max(p.1)),
-                    );
                     burial.push(Series::line(
                         &format!("body, φ = {}°, E = {} MPa", c.phi, c.young / 1e6),
-                        vec![(x0, z0), (x1, z0), (x1, z1), (x0, z1), (x0, z0)],
+                        footprint(&body),
                     ));
                 }
             }
@@ -162,7 +153,7 @@ pub fn render(
         items.push(Item::figure(
             &format!("{scenario}: burial map"),
             &stem,
-            &caption(&used, "Plan view at the end of each run: the deposit of the grid's middle case (dots) and the footprint of the body's particles for every case (the box around them)."),
+            &caption(&used, "Plan view at the end of each run: the deposit of the grid's middle case (dots) and the footprint of the body for every case (the outline of its particles seen from above, as it lies)."),
         ));
     }
     items.push(Item::table("Impact study", &table));
@@ -187,5 +178,62 @@ pub fn direction(topple: f64) -> &'static str {
         t if t < -0.5 => "backwards (−x)",
         0.0 => "upright",
         _ => "-",
+    }
+}
+
+/// The outline of a body seen from above: the convex hull of its particles' `(x, z)`, closed
+/// (its first point again at the end), counter-clockwise; follows the body as it lies, where an
+/// axis-aligned box would not (Andrew's monotone chain, 1979).
+pub fn footprint(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    p.dedup();
+    if p.len() < 3 {
+        let mut closed = p.clone();
+        closed.extend(p.first());
+        return closed;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for pass in [p.clone(), p.iter().rev().copied().collect()] {
+        let start = hull.len();
+        for q in pass {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull.push(hull[0]);
+    hull
+}
+
+#[cfg(test)]
+mod tests {
+    use super::footprint;
+
+    #[test]
+    fn a_footprint_is_the_outline_of_the_points_as_they_lie() {
+        // A 3 x 2 grid of points turned by 30 degrees: its outline is the turned rectangle.
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let pts: Vec<(f64, f64)> = (0..3)
+            .flat_map(|i| (0..2).map(move |j| (i as f64, j as f64)))
+            .map(|(x, z)| (c * x - s * z, s * x + c * z))
+            .collect();
+        let hull = footprint(&pts);
+        assert_eq!(hull.len(), 5, "{hull:?}");
+        assert_eq!(hull.first(), hull.last());
+        // Its area (shoelace) is the rectangle's, 2 x 1.
+        let area: f64 = hull
+            .windows(2)
+            .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+            .sum::<f64>()
+            / 2.0;
+        assert!((area - 2.0).abs() < 1e-12, "{area}");
     }
 }

@@ -4,6 +4,7 @@
 use super::Sweep;
 use crate::io::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
 use crate::report::runs::SavedRun;
+use crate::report::snapshots;
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -80,11 +81,66 @@ pub fn write(
     save("sweep-timing.csv", &timing)?;
     if sweep.keys == [super::ENSEMBLE_KEY] {
         save("ensemble.csv", &ensemble_table(&metrics, runs))?;
+        footprints(sweep, runs, dir)?;
     }
     for m in &metrics {
         figures(sweep, runs, m, dir)?;
     }
     Ok(())
+}
+
+/// For an ensemble of a scene with a body: `footprints.png`, the plan view at the end of every
+/// member, the first member's deposit (dots) and each member's body as it lies (the outline of
+/// its particles seen from above), labelled with its seed, toppling direction and signed tilt.
+fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<(), String> {
+    let mut series = Vec::new();
+    for (values, run) in sweep.cases.iter().zip(runs) {
+        let Some(r) = run else { continue };
+        let Some((_, file)) = snapshots::index(&r.dir).last().cloned() else {
+            continue;
+        };
+        let (pos, kind) = snapshots::read(&r.dir.join(file))?;
+        let plan = |want: u8| -> Vec<(f64, f64)> {
+            pos.iter()
+                .zip(&kind)
+                .filter(|(_, &k)| k == want)
+                .map(|(p, _)| (p[0], p[2]))
+                .collect()
+        };
+        let body = plan(2);
+        if body.is_empty() {
+            return Ok(());
+        }
+        if series.is_empty() {
+            series.push(
+                Series::dots(&format!("deposit (seed {})", values[0]), plan(0))
+                    .colored((190, 170, 120)),
+            );
+        }
+        let (topple, tilt) = (r.metric("body_topple"), r.metric("body_final_tilt_signed"));
+        let how = match crate::report::impact::direction(topple) {
+            "upright" => format!("upright (tilt {:.1}°)", tilt.abs()),
+            way => format!("{way}, {tilt:+.0}°"),
+        };
+        series.push(Series::line(
+            &format!("seed {}: {how}", values[0]),
+            crate::report::impact::footprint(&body),
+        ));
+    }
+    if series.is_empty() {
+        return Ok(());
+    }
+    let panel = Panel::new(
+        &format!(
+            "{}: where the body ends up, {} members (plan view)",
+            sweep.scenario,
+            series.len() - 1
+        ),
+        "x (m)",
+        "z (m)",
+        series,
+    );
+    write_grid(&dir.join("footprints"), &[(panel, Axes::Equal)], 1)
 }
 
 /// The spread of each metric over an ensemble's finished members: their count, mean, sample
