@@ -108,7 +108,8 @@ fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<()
                 .collect()
         };
         let body = plan(2);
-        if body.is_empty() {
+        // Seen from above only in 3D: a plane scene's bodies all lie at z = 0.
+        if body.is_empty() || body.iter().all(|p| p.1 == body[0].1) {
             return Ok(());
         }
         if series.is_empty() {
@@ -117,7 +118,14 @@ fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<()
                     .colored((190, 170, 120)),
             );
         }
-        let (topple, tilt) = (r.metric("body_topple"), r.metric("body_final_tilt_signed"));
+        // The first body's (its name is the metrics' prefix).
+        let topple_key = r.summary.metrics.keys().find(|k| k.ends_with("_topple"));
+        let (topple, tilt) = topple_key.map_or((f64::NAN, f64::NAN), |k| {
+            (
+                r.metric(k),
+                r.metric(&k.replace("_topple", "_final_tilt_signed")),
+            )
+        });
         let how = match crate::report::impact::direction(topple) {
             "upright" => format!("upright (tilt {:.1}°)", tilt.abs()),
             way => format!("{way}, {tilt:+.0}°"),
