@@ -1,9 +1,10 @@
 //! Embeds a fingerprint of the simulation code (FNV-1a over the files under `src/` that can
 //! change a run's outputs, `Cargo.toml` and `Cargo.lock`), so that checkpoints and saved runs
 //! from other code are recognised. Left out: the report, sweep and bench code and the command
-//! line (`src/report/`, `src/sweep/`, `src/bench.rs`, `src/compare.rs`, `src/main.rs`,
-//! `src/cli.rs`), which render and drive runs but do not change them (plots made by a run's
-//! observers use `src/report/plot.rs`, so restyling a figure does not invalidate saved runs);
+//! line (`src/report/`, `src/sweep/`, `src/bench/`, `src/compare.rs`, `src/main.rs`,
+//! `src/cli.rs`), which render and drive runs but do not change them; and the plotting
+//! library `src/io/plot.rs`, so that restyling a figure does not invalidate saved runs (a
+//! saved run keeps the figures its observers drew);
 //! and the comment lines of the sources (`//`, `///`, `//!`), so that documenting the code
 //! does not either.
 
@@ -29,11 +30,12 @@ fn main() {
         let s = p.to_string_lossy().replace('\\', "/");
         s.starts_with("src/report/")
             || s.starts_with("src/sweep/")
+            || s.starts_with("src/bench/")
             || [
-                "src/bench.rs",
                 "src/compare.rs",
                 "src/main.rs",
                 "src/cli.rs",
+                "src/io/plot.rs",
             ]
             .contains(&s.as_str())
     };
