@@ -2,7 +2,7 @@
 //! change a run's outputs, `Cargo.toml` and `Cargo.lock`), so that checkpoints and saved runs
 //! from other code are recognised. Left out: the report, sweep and bench code and the command
 //! line (`src/report/`, `src/sweep/`, `src/bench/`, `src/compare.rs`, `src/main.rs`,
-//! `src/cli.rs`), which render and drive runs but do not change them; and the plotting
+//! `src/cli.rs`, `src/commands.rs`), which render and drive runs but do not change them; and the plotting
 //! library `src/io/plot.rs`, so that restyling a figure does not invalidate saved runs (a
 //! saved run keeps the figures its observers drew);
 //! and the comment lines of the sources (`//`, `///`, `//!`), so that documenting the code
@@ -35,6 +35,7 @@ fn main() {
                 "src/compare.rs",
                 "src/main.rs",
                 "src/cli.rs",
+                "src/commands.rs",
                 "src/io/plot.rs",
             ]
             .contains(&s.as_str())
