@@ -24,6 +24,8 @@ pub enum Command {
     List,
     /// Run one scenario: a name from `list` or a path to a .toml file.
     Scenario {
+        /// A scenario name from `sphpms list` (e.g. resting-body) or a path to a .toml file.
+        #[arg(value_name = "NAME|PATH.toml")]
         name: String,
         /// Output folder (default reports/<scenario>/).
         #[arg(long)]
@@ -31,7 +33,9 @@ pub enum Command {
         /// Override a parameter of the file: dotted.key=value (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// PMS variant for every body of the scene (see `compare-variants`).
+        /// PMS variant for every body of the scene: paper (the default: the seed study's
+        /// equations, which sink), mass-weighted, momentum-centre, exact-rotation,
+        /// density-reset, rigid-continuity, newton-euler, interface, recommended (for new work).
         #[arg(long)]
         variant: Option<String>,
         /// No progress bar.
@@ -126,13 +130,18 @@ pub enum Command {
         #[arg(long, default_value = "reports")]
         out: PathBuf,
     },
-    /// One measurement of `bench`, in its own process (prints one CSV row).
-    #[command(hide = true)]
+    /// One measurement of `bench` (the processes `bench` starts; prints one CSV row).
     BenchOne {
+        /// A bench scene: water, soil, soil-body, water-box, soil-box, plane-water,
+        /// plane-water-box, plane-soil-box.
         scene: String,
+        /// Approximate particle count.
         size: usize,
+        /// Timed steps.
         steps: u64,
+        /// Worker threads.
         threads: usize,
+        /// Steps run before the timed ones.
         #[arg(default_value_t = crate::bench::WARMUP)]
         warmup: u64,
     },
@@ -146,6 +155,8 @@ pub enum Command {
     },
     /// Run one scenario under every PMS variant: variants.csv and a dy(t) figure.
     CompareVariants {
+        /// A scenario name from `sphpms list` or a path to a .toml file.
+        #[arg(value_name = "NAME|PATH.toml")]
         name: String,
         /// Output folder (default reports/<scenario>/variants/).
         #[arg(long)]
@@ -176,7 +187,7 @@ pub struct SweepArgs {
     /// Override a parameter of every run: dotted.key=value (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// PMS variant for every body of every run.
+    /// PMS variant for every body of every run (the names `scenario --help` lists).
     #[arg(long)]
     pub variant: Option<String>,
     /// Metrics of summary.json to tabulate and plot (default: all).
@@ -211,4 +222,27 @@ pub enum PlanWhat {
         #[arg(long, default_value = "reports")]
         out: PathBuf,
     },
+}
+
+/// Parses the command line; a parse error (bad input) is printed as one line and exits with
+/// 2, `--help` and `--version` print as usual.
+pub fn parse() -> Cli {
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            crate::note!("{}", one_line(&e.to_string()));
+            std::process::exit(2);
+        }
+    }
+}
+
+/// A clap message as one line: its first paragraph, without the pointer to `--help`.
+pub fn one_line(message: &str) -> String {
+    let text: Vec<&str> = message
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    format!("{} (see --help)", text.join(" "))
 }

@@ -17,8 +17,10 @@ pub fn dispatch(cli: Cli) -> ExitCode {
     }
     match cli.command {
         Command::List => {
-            for (name, _, description) in scenario::list_scenarios() {
-                crate::say!("{name:<22} {description}");
+            let list = scenario::list_scenarios();
+            let width = list.iter().map(|(n, _, _)| n.len()).max().unwrap_or(0);
+            for (name, _, description) in list {
+                crate::say!("{name:<width$}  {description}");
             }
             ExitCode::SUCCESS
         }

@@ -243,3 +243,65 @@ fn coulomb_walls_need_a_friction_angle_and_soil() {
         &["walls[0].slip", "soil"],
     );
 }
+
+#[test]
+fn a_command_line_error_is_one_line_with_exit_2() {
+    expect_error(&["scenario"], &["<NAME|PATH.toml>"]);
+    expect_error(&["scenario", "dam-break", "--bogus"], &["--bogus"]);
+    expect_error(
+        &["sweep", "dam-break", "--ensemble", "x"],
+        &["--ensemble", "x"],
+    );
+}
+
+#[test]
+fn an_unknown_variant_is_bad_input_in_every_scene() {
+    for name in sphpms::scenario::list_scenarios()
+        .into_iter()
+        .map(|(n, _, _)| n)
+    {
+        let f = scenario_path(&name).display().to_string();
+        expect_error(
+            &[
+                "scenario",
+                &f,
+                "--quiet",
+                "--variant",
+                "foo",
+                "--out",
+                "/nonexistent/x",
+            ],
+            &["--variant foo", "paper", "recommended"],
+        );
+    }
+}
+
+#[test]
+fn help_names_every_variant_and_list_reads_as_a_table() {
+    let out = Command::new(binary())
+        .args(["scenario", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&out.stdout);
+    for v in sphpms::rigid::Variant::names() {
+        assert!(help.contains(v), "`scenario --help` does not name `{v}`");
+    }
+    let out = Command::new(binary()).arg("list").output().unwrap();
+    let list = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = list.lines().collect();
+    assert!(rows.len() >= 10, "{list}");
+    // Every description starts in the same column, and no two scenarios share one.
+    let start = rows.iter().map(|r| r.find(' ').unwrap()).max().unwrap() + 2;
+    let mut seen = std::collections::BTreeSet::new();
+    for r in &rows {
+        assert!(
+            r[..start].ends_with("  ") && !r[start..].starts_with(' '),
+            "out of line: {r}"
+        );
+        assert!(
+            seen.insert(&r[start..]),
+            "two scenarios share: {}",
+            &r[start..]
+        );
+    }
+}
