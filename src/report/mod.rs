@@ -7,6 +7,7 @@ pub mod page;
 pub mod plan;
 pub mod queue;
 pub mod render;
+pub mod results;
 pub mod runs;
 pub mod snapshots;
 
@@ -201,7 +202,24 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
                 .unwrap_or_else(crate::version::code_version),
             if opts.paper { "paper" } else { "default" }
         );
+        let table = results::table(&runs, opts.paper);
+        let intro = format!(
+            "{intro}\n\n## Results at a glance\n\nThe headline number of each canonical case, from the runs below (each run on one thread, two at a time). The README quotes this table.\n\n{}\n{table}{}",
+            results::BEGIN,
+            results::END
+        );
         page::publish(dir, &intro, &sections)?;
+        // The README's copy of the table, where the README (in the folder the report runs
+        // from) has its markers.
+        let readme = Path::new("README.md");
+        if let Some(text) = std::fs::read_to_string(readme)
+            .ok()
+            .and_then(|t| results::splice(&t, &table))
+        {
+            crate::io::atomic_write(readme, text.as_bytes())
+                .map_err(|e| format!("{}: {e}", readme.display()))?;
+            crate::note!("report: the results table of README.md rewritten from the runs");
+        }
     }
     page::write(&opts.out, &intro, &sections)
 }

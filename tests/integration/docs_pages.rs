@@ -186,3 +186,157 @@ fn shell_words(s: &str) -> Vec<String> {
     }
     words
 }
+
+/// README.md and every page under `docs/` (with CHANGELOG.md).
+fn pages() -> Vec<PathBuf> {
+    let mut files = vec![root().join("README.md"), root().join("CHANGELOG.md")];
+    for e in std::fs::read_dir(root().join("docs")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            files.push(p);
+        }
+    }
+    files
+}
+
+#[test]
+fn the_readme_starts_with_the_two_commands_and_stays_short() {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        &lines[2..6],
+        &[
+            "```sh",
+            "cargo run --release -- scenario resting-body",
+            "cargo test --release",
+            "```"
+        ],
+        "README.md must open with the run and test commands"
+    );
+    assert!(lines.len() <= 160, "README.md has {} lines", lines.len());
+    // CI runs the README's test command.
+    let ci = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    assert!(ci.lines().any(|l| l.trim() == "cargo test --release"));
+}
+
+#[test]
+fn the_readme_scenario_block_is_the_file_it_names() {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let (before, after) = text
+        .split_once("```toml\n")
+        .expect("README.md shows a scenario file");
+    let block = &after[..after.find("```\n").expect("the block ends")];
+    let named = before
+        .lines()
+        .rev()
+        .find_map(|l| {
+            l.split('`')
+                .find(|w| w.starts_with("scenarios/") && w.ends_with(".toml"))
+        })
+        .expect("the README names the file before its block");
+    let file = std::fs::read_to_string(root().join(named)).unwrap();
+    assert_eq!(block, file, "README.md's block differs from {named}");
+}
+
+#[test]
+fn the_readme_results_are_the_published_reports() {
+    use sphpms::report::results::block;
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let page = std::fs::read_to_string(root().join("docs/validation.md")).unwrap();
+    let ours = block(&readme).expect("README.md has the results markers");
+    let theirs = block(&page).expect("docs/validation.md has the results markers");
+    assert!(ours.lines().count() >= 5, "the README's results table is empty");
+    assert_eq!(
+        ours, theirs,
+        "README.md's results differ from docs/validation.md's: run `cargo run --release -- report --studies --publish docs`"
+    );
+}
+
+/// The GitHub anchor of a heading: lower case, punctuation but `-` and `_` dropped, spaces as `-`.
+fn anchor(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || *c == '-' || *c == '_' || *c == ' ')
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+fn anchors(text: &str) -> BTreeSet<String> {
+    let mut in_block = false;
+    let mut out = BTreeSet::new();
+    for l in text.lines() {
+        if l.trim_start().starts_with("```") {
+            in_block = !in_block;
+        } else if !in_block && l.starts_with('#') {
+            out.insert(anchor(l.trim_start_matches('#')));
+        }
+    }
+    out
+}
+
+/// The targets of the Markdown links and images of a text, outside code.
+fn links(text: &str) -> Vec<String> {
+    let mut in_block = false;
+    let mut out = Vec::new();
+    for l in text.lines() {
+        if l.trim_start().starts_with("```") {
+            in_block = !in_block;
+            continue;
+        }
+        if in_block {
+            continue;
+        }
+        // Drop code spans, then take every `](target)`.
+        let prose: String = l.split('`').step_by(2).collect::<Vec<_>>().join("");
+        let mut rest = prose.as_str();
+        while let Some(k) = rest.find("](") {
+            rest = &rest[k + 2..];
+            if let Some(end) = rest.find(')') {
+                out.push(rest[..end].to_string());
+                rest = &rest[end..];
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_relative_link_of_the_docs_resolves_inside_the_repository() {
+    let repo = root().canonicalize().unwrap();
+    let mut checked = 0;
+    for page in pages() {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let dir = page.parent().unwrap();
+        for target in links(&text) {
+            if target.contains("://") || target.starts_with("mailto:") {
+                continue;
+            }
+            let (file, frag) = target.split_once('#').unwrap_or((&target, ""));
+            let path = if file.is_empty() {
+                page.clone()
+            } else {
+                dir.join(file)
+            };
+            let resolved = path.canonicalize().unwrap_or_else(|_| {
+                panic!("{}: link `{target}` points to nothing", page.display())
+            });
+            assert!(
+                resolved.starts_with(&repo),
+                "{}: link `{target}` leaves the repository",
+                page.display()
+            );
+            if !frag.is_empty() && resolved.extension().is_some_and(|x| x == "md") {
+                let heads = anchors(&std::fs::read_to_string(&resolved).unwrap());
+                assert!(
+                    heads.contains(frag),
+                    "{}: link `{target}`: no heading with that anchor",
+                    page.display()
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "only {checked} links found");
+}
