@@ -2,7 +2,7 @@
 //! `variants.csv` (variant, drift rate, R², settlement, rigidity error, run time) and a figure
 //! of every variant's `dy(t)` of the first body.
 
-use crate::io::plot::{write_figure, Panel, Series};
+use crate::io::plot::{Panel, Series};
 use crate::rigid::variants::ALL;
 use crate::runner::{self, RunOptions};
 use crate::scenario;
@@ -121,25 +121,106 @@ pub fn compare_variants(
     let rows = run_all(path, sets, Some(&dir))?;
     crate::io::atomic_write(&dir.join("variants.csv"), csv_text(&rows).as_bytes())
         .map_err(|e| format!("{}: {e}", dir.display()))?;
-    let series = rows
+    let lines: Vec<VariantLine> = rows
         .iter()
-        .filter(|r| !r.dy.is_empty())
-        .map(|r| {
-            Series::line(
-                &format!("{} ({:.2e} m/s)", r.variant, r.drift_rate),
-                r.dy.iter().map(|&(t, y)| (t, y * 1e3)).collect(),
-            )
+        .map(|r| VariantLine {
+            variant: r.variant.clone(),
+            drift_rate: r.drift_rate,
+            dy: r.dy.clone(),
+            status: r.status.clone(),
         })
         .collect();
-    let panel = Panel {
-        title: format!(
-            "{}: vertical displacement of the body by PMS variant",
-            loaded.scenario.name
-        ),
-        x_label: "time (s)".into(),
-        y_label: "dy (mm)".into(),
-        series,
-    };
-    write_figure(&dir.join("variants_dy"), &[panel])?;
+    variants_figure(
+        &dir.join("variants_dy"),
+        &format!("{}: the body's dy by PMS variant", loaded.scenario.name),
+        &lines,
+    )?;
     Ok(dir)
+}
+
+/// One variant's line of a dy(t) figure.
+pub struct VariantLine {
+    pub variant: String,
+    pub drift_rate: f64,
+    /// (t, dy) in s and m.
+    pub dy: Vec<(f64, f64)>,
+    pub status: String,
+}
+
+/// The body's dy(t) under each variant: every variant on the left; on the right the variants
+/// whose largest |dy| is within three times the median one, so that one that sinks fast does
+/// not flatten the others; the legend beside them, and a variant with no rows named.
+pub fn variants_figure(stem: &Path, title: &str, lines: &[VariantLine]) -> Result<(), String> {
+    use crate::io::plot::{palette, write_layout, Axes, Cell, LegendAt, Options, Row};
+    let reach = |l: &VariantLine| l.dy.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+    let mut reaches: Vec<f64> = lines
+        .iter()
+        .filter(|l| !l.dy.is_empty())
+        .map(reach)
+        .collect();
+    reaches.sort_by(|a, b| a.total_cmp(b));
+    let median = reaches.get(reaches.len() / 2).copied().unwrap_or(0.0);
+    let (mut all, mut near, mut off, mut missing) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (k, l) in lines.iter().enumerate() {
+        if l.dy.is_empty() {
+            missing.push(format!("{} ({})", l.variant, l.status));
+            continue;
+        }
+        let stopped = if l.status.starts_with("completed") {
+            String::new()
+        } else {
+            ", stopped early".into()
+        };
+        let line = Series::line(
+            &format!("{} ({:.2e} m/s{stopped})", l.variant, l.drift_rate),
+            l.dy.iter().map(|&(t, y)| (t, y * 1e3)).collect(),
+        )
+        .colored(palette(k));
+        if reach(l) <= 3.0 * median {
+            near.push(line.clone());
+        } else {
+            // In the legend, off the zoomed scale.
+            off.push(l.variant.clone());
+            near.push(Series {
+                label: format!("{}, left panel only", line.label),
+                points: Vec::new(),
+                ..line.clone()
+            });
+        }
+        all.push(Series {
+            label: String::new(),
+            ..line
+        });
+    }
+    let mut zoom_title = "the variants within 3 × the median |dy|".to_string();
+    if !off.is_empty() {
+        zoom_title = format!("without {}", off.join(", "));
+    }
+    let mut left_title = format!("{title}: every variant");
+    if !missing.is_empty() {
+        left_title = format!("{left_title} (no rows: {})", missing.join("; "));
+    }
+    let rows = [Row {
+        height: 520,
+        cells: vec![
+            Cell::new(
+                Panel::new(&left_title, "time (s)", "dy (mm)", all),
+                Axes::Linear,
+            )
+            .with(Options {
+                legend: LegendAt::Hidden,
+                ..Options::default()
+            }),
+            Cell::new(
+                Panel::new(&zoom_title, "time (s)", "dy (mm)", near),
+                Axes::Linear,
+            )
+            .with(Options {
+                legend: LegendAt::Outside,
+                ..Options::default()
+            }),
+        ],
+    }];
+    write_layout(stem, &rows, 1500)
 }

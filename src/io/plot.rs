@@ -88,6 +88,61 @@ pub enum Axes {
     Equal,
 }
 
+/// Where a panel's legend goes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LegendAt {
+    /// Inside the plot, in the corner that covers the least data.
+    #[default]
+    Inside,
+    /// In a column right of the plot, clear of the data.
+    Outside,
+    /// No legend (another panel of the figure carries it).
+    Hidden,
+}
+
+/// How one panel of a [`write_layout`] figure is drawn, beyond its series.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    pub legend: LegendAt,
+    /// Draw y downwards (a plan view x-z seen from above has +z pointing down the page).
+    pub flip_y: bool,
+    /// Fixed ranges instead of the data's (panels that must share their axes).
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    /// Log axes: values to label besides the decades (e.g. the spacings of a study).
+    pub x_ticks: Vec<f64>,
+    pub y_ticks: Vec<f64>,
+}
+
+/// One panel of a figure: what it shows, its axes and its options.
+#[derive(Clone, Debug)]
+pub struct Cell {
+    pub panel: Panel,
+    pub axes: Axes,
+    pub options: Options,
+}
+
+impl Cell {
+    pub fn new(panel: Panel, axes: Axes) -> Self {
+        Self {
+            panel,
+            axes,
+            options: Options::default(),
+        }
+    }
+    pub fn with(mut self, options: Options) -> Self {
+        self.options = options;
+        self
+    }
+}
+
+/// A row of a figure: its height in pixels and its panels side by side.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub height: u32,
+    pub cells: Vec<Cell>,
+}
+
 const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -100,6 +155,12 @@ const COLORS: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
 ];
+
+/// The `k`-th colour of the palette that series without a colour take in turn.
+pub fn palette(k: usize) -> (u8, u8, u8) {
+    let c = COLORS[k % COLORS.len()];
+    (c.0, c.1, c.2)
+}
 
 /// The corner of the plot where the legend covers the least data, for the legend: the points of
 /// every series, and points along the segments of lines (a line of three points crosses a
@@ -168,28 +229,35 @@ pub fn write_figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
 
 /// Like [`write_figure`], each panel with its axes, in rows of `columns`.
 pub fn write_grid(stem: &Path, panels: &[(Panel, Axes)], columns: usize) -> Result<(), String> {
-    register_font();
     let columns = columns.max(1);
-    let rows = panels.len().div_ceil(columns).max(1);
-    let (w, h) = (
-        640 * columns.min(panels.len().max(1)) as u32,
-        480 * rows as u32,
-    );
+    let rows: Vec<Row> = panels
+        .chunks(columns)
+        .map(|c| Row {
+            height: 480,
+            cells: c.iter().map(|(p, a)| Cell::new(p.clone(), *a)).collect(),
+        })
+        .collect();
+    write_layout(stem, &rows, 640 * columns.min(panels.len().max(1)) as u32)
+}
+
+/// Writes `<stem>.png` and `<stem>.svg`, `width` pixels wide, of rows of panels, each
+/// atomically.
+pub fn write_layout(stem: &Path, rows: &[Row], width: u32) -> Result<(), String> {
+    register_font();
+    let (w, h) = (width, rows.iter().map(|r| r.height).sum::<u32>().max(1));
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     draw(
         BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
-        panels,
-        columns,
+        rows,
     )
     .map_err(|e| format!("{}: {e}", png.display()))?;
     save_png(&png, &rgb, (w, h))?;
     let mut text = String::new();
     draw(
         SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
-        panels,
-        columns,
+        rows,
     )
     .map_err(|e| format!("{}: {e}", svg.display()))?;
     crate::io::atomic_write(&svg, text.as_bytes()).map_err(|e| format!("{}: {e}", svg.display()))
@@ -257,47 +325,218 @@ fn bounds(panel: &Panel, log: bool) -> ((f64, f64), (f64, f64)) {
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
-    panels: &[(Panel, Axes)],
-    columns: usize,
+    rows: &[Row],
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let rows = panels.len().div_ceil(columns).max(1);
-    let areas = root.split_evenly((rows, columns.min(panels.len().max(1))));
-    for ((panel, axes), area) in panels.iter().zip(areas.iter()) {
-        let log = *axes == Axes::LogLog;
-        // Log axes: the data is drawn as log10 on linear axes, labelled with the values.
-        let shown = if log {
-            log10_panel(panel)
-        } else {
-            panel.clone()
-        };
-        let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(&shown, false);
-        if *axes == Axes::Equal {
-            // Widen one range so that a metre is as long on both axes (plot area ~ 540 x 390).
-            let (sx, sy) = ((x1 - x0) / 540.0, (y1 - y0) / 390.0);
-            if sx > sy {
-                let c = 0.5 * (y0 + y1);
-                (y0, y1) = (c - 195.0 * sx, c + 195.0 * sx);
-            } else {
-                let c = 0.5 * (x0 + x1);
-                (x0, x1) = (c - 270.0 * sy, c + 270.0 * sy);
-            }
+    let mut rest = root.clone();
+    for row in rows {
+        let (area, below) = rest.split_vertically(row.height);
+        rest = below;
+        let areas = area.split_evenly((1, row.cells.len().max(1)));
+        for (cell, area) in row.cells.iter().zip(areas) {
+            draw_cell(area, cell)?;
         }
-        let mut builder = ChartBuilder::on(area);
-        builder
-            .caption(&panel.title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70);
-        let chart = builder
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
-        fill(chart, &shown, log, (x0, x1), (y0, y1))?;
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// The legend column's width, in pixels, for a panel's labels.
+fn legend_width(panel: &Panel) -> u32 {
+    let longest = panel
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    (48 + 8 * longest as u32).min(420)
+}
+
+fn draw_cell<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    cell: &Cell,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let (panel, axes, o) = (&cell.panel, cell.axes, &cell.options);
+    let log = axes == Axes::LogLog;
+    // Log axes: the data is drawn as log10 on linear axes, labelled with the values; a flipped
+    // axis is drawn negated, labelled with the values.
+    let mut shown = if log {
+        log10_panel(panel)
+    } else {
+        panel.clone()
+    };
+    if o.flip_y {
+        for s in &mut shown.series {
+            for p in &mut s.points {
+                p.1 = -p.1;
+            }
+        }
+    }
+    let (plot_area, legend_area) = if o.legend == LegendAt::Outside {
+        let (w, _) = area.dim_in_pixel();
+        let lw = legend_width(panel).min(w / 2);
+        let (a, b) = area.split_horizontally(w - lw);
+        (a, Some(b))
+    } else {
+        (area, None)
+    };
+    let ((mut x0, mut x1), (mut y0, mut y1)) = bounds(&shown, false);
+    let to_shown = |r: (f64, f64), flip: bool| {
+        let r = if log { (r.0.log10(), r.1.log10()) } else { r };
+        if flip {
+            (-r.1, -r.0)
+        } else {
+            r
+        }
+    };
+    if let Some(r) = o.x_range {
+        (x0, x1) = to_shown(r, false);
+    }
+    if let Some(r) = o.y_range {
+        (y0, y1) = to_shown(r, o.flip_y);
+    }
+    let (pw, ph) = plot_area.dim_in_pixel();
+    if axes == Axes::Equal {
+        // Widen one range so that a metre is as long on both axes (the plot area is the
+        // panel less its margins and label areas).
+        let (aw, ah) = ((pw as f64 - 100.0).max(50.0), (ph as f64 - 90.0).max(50.0));
+        let (sx, sy) = ((x1 - x0) / aw, (y1 - y0) / ah);
+        if sx > sy {
+            let c = 0.5 * (y0 + y1);
+            (y0, y1) = (c - 0.5 * ah * sx, c + 0.5 * ah * sx);
+        } else {
+            let c = 0.5 * (x0 + x1);
+            (x0, x1) = (c - 0.5 * aw * sy, c + 0.5 * aw * sy);
+        }
+    }
+    let mut builder = ChartBuilder::on(&plot_area);
+    builder
+        .caption(&panel.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70);
+    let chart = builder
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    let ticks = if log {
+        Some((
+            log_ticks((x0, x1), &o.x_ticks),
+            log_ticks((y0, y1), &o.y_ticks),
+        ))
+    } else {
+        None
+    };
+    let (legend, (px, py)) = fill(chart, &shown, log, (x0, x1), (y0, y1), o, ticks.clone())?;
+    if let Some((xt, yt)) = ticks {
+        // The log axes' labels, in the label areas beside the plot.
+        let (bx, by) = plot_area.get_base_pixel();
+        let font = ("sans-serif", 14).into_font().color(&BLACK);
+        let at = |v: f64, (a, b): (f64, f64), (p, q): (i32, i32)| {
+            p + ((v - a) / (b - a) * (q - p) as f64).round() as i32
+        };
+        for x in xt {
+            let u = at(x, (x0, x1), (px.start, px.end));
+            let text = log_label(&x);
+            let half = 4 * text.chars().count() as i32;
+            plot_area
+                .draw(&Text::new(
+                    text,
+                    (u - bx - half, py.end - by + 6),
+                    font.clone(),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
+        for y in yt {
+            let v = at(y, (y0, y1), (py.end, py.start));
+            let text = log_label(&y);
+            let width = 8 * text.chars().count() as i32;
+            plot_area
+                .draw(&Text::new(
+                    text,
+                    (px.start - bx - width - 6, v - by - 8),
+                    font.clone(),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    if let Some(la) = legend_area {
+        draw_legend_column(&la, &legend)?;
+    }
+    Ok(())
+}
+
+/// The positions (log10) to label on a log axis over `(a, b)` (log10): the decades, with 2 and
+/// 5 times them when the range spans under two decades, and the values asked for.
+fn log_ticks((a, b): (f64, f64), extra: &[f64]) -> Vec<f64> {
+    let mut t = Vec::new();
+    let span = b - a;
+    for k in (a.floor() as i32)..=(b.ceil() as i32) {
+        let mut m = vec![1.0];
+        if span < 2.0 {
+            m.extend([2.0, 5.0]);
+        }
+        for f in m {
+            let v = (f * 10f64.powi(k)).log10();
+            if v >= a && v <= b {
+                t.push(v);
+            }
+        }
+    }
+    t.extend(
+        extra
+            .iter()
+            .filter(|x| **x > 0.0)
+            .map(|x| x.log10())
+            .filter(|v| *v >= a && *v <= b),
+    );
+    t.sort_by(|p, q| p.total_cmp(q));
+    // Labels closer than a twentieth of the axis would overlap: keep the first.
+    let mut out: Vec<f64> = Vec::new();
+    for v in t {
+        if out.last().is_none_or(|l| v - l > span / 20.0) {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// A legend entry: its label, colour and how its series is drawn.
+type Entry = (String, RGBColor, Style);
+
+fn draw_legend_column<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[Entry],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let font = ("sans-serif", 14).into_font();
+    for (k, (label, color, style)) in entries.iter().enumerate() {
+        let y = 50 + 22 * k as i32;
+        match style {
+            Style::Line => area
+                .draw(&PathElement::new(
+                    vec![(6, y), (30, y)],
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?,
+            _ => area
+                .draw(&Circle::new((18, y), 4, color.filled()))
+                .map_err(|e| e.to_string())?,
+        }
+        area.draw(&Text::new(
+            label.clone(),
+            (38, y - 8),
+            font.clone().color(&BLACK),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// The panel with every point as (log10 x, log10 y); points not positive are left out.
@@ -314,19 +553,28 @@ fn log10_panel(panel: &Panel) -> Panel {
     p
 }
 
-/// A tick label of a log axis at log10 value `v`: the value with two significant digits
-/// (1600, not the tick's exact 1585: 0.004 of a decade off, and readable).
+/// A tick label of a log axis at log10 value `v`: the value to two significant digits, with
+/// no trailing zeros (0.001, 0.0057, 0.075, 32, 1600), as `1e-4` or `2.5e-7` outside
+/// [0.001, 10⁵).
 fn log_label(v: &f64) -> String {
     let x = 10f64.powf(*v);
-    let magnitude = x.log10().floor() as i32;
-    if !(1e-3..1e5).contains(&x) {
-        format!("{x:.1e}")
-    } else if magnitude >= 2 {
-        let unit = 10f64.powi(magnitude - 1);
-        format!("{:.0}", (x / unit).round() * unit)
+    let e = x.log10().floor() as i32;
+    let m = x / 10f64.powi(e);
+    let m = (m * 10.0).round() / 10.0;
+    let (m, e) = if m >= 10.0 { (1.0, e + 1) } else { (m, e) };
+    if (-3..5).contains(&e) {
+        let value = m * 10f64.powi(e);
+        let decimals = (1 - e).max(0) as usize;
+        let text = format!("{value:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else if (m - m.round()).abs() < 1e-9 {
+        format!("{}e{e}", m.round())
     } else {
-        let decimals = (1 - magnitude).max(0) as usize;
-        format!("{x:.decimals$}")
+        format!("{m:.1}e{e}")
     }
 }
 
@@ -384,16 +632,24 @@ fn thin(points: &[(f64, f64)], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Ve
     out
 }
 
+/// The plotting area's pixel ranges (x, y) on the backend.
+type PixelRange = (std::ops::Range<i32>, std::ops::Range<i32>);
+
+#[allow(clippy::too_many_arguments)]
 fn fill<'a, DB: DrawingBackend + 'a>(
     mut chart: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     panel: &Panel,
     log: bool,
     xr: (f64, f64),
     yr: (f64, f64),
-) -> Result<(), String>
+    o: &Options,
+    ticks: Option<(Vec<f64>, Vec<f64>)>,
+) -> Result<(Vec<Entry>, PixelRange), String>
 where
     DB::ErrorType: 'static,
 {
+    let flip = o.flip_y;
+    let flipped_label = |v: &f64| linear_label(&-*v);
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
@@ -401,20 +657,40 @@ where
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235));
     if log {
-        mesh.x_labels(7)
-            .y_labels(7)
-            .x_label_formatter(&log_label)
-            .y_label_formatter(&log_label);
+        // The labels and grid lines at the chosen values are drawn after the mesh.
+        mesh.disable_mesh()
+            .x_label_formatter(&|_| String::new())
+            .y_label_formatter(&|_| String::new());
+    } else if flip {
+        mesh.x_label_formatter(&linear_label)
+            .y_label_formatter(&flipped_label);
     } else {
         mesh.x_label_formatter(&linear_label)
             .y_label_formatter(&linear_label);
     }
     mesh.draw().map_err(|e| e.to_string())?;
+    if let Some((xt, yt)) = &ticks {
+        let grid = RGBColor(215, 215, 215);
+        for &x in xt {
+            chart
+                .draw_series(LineSeries::new(vec![(x, yr.0), (x, yr.1)], grid))
+                .map_err(|e| e.to_string())?;
+        }
+        for &y in yt {
+            chart
+                .draw_series(LineSeries::new(vec![(xr.0, y), (xr.1, y)], grid))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    let mut entries: Vec<Entry> = Vec::new();
     for (k, s) in panel.series.iter().enumerate() {
         let color = s
             .color
             .map(|(r, g, b)| RGBColor(r, g, b))
             .unwrap_or(COLORS[k % COLORS.len()]);
+        if !s.label.is_empty() {
+            entries.push((s.label.clone(), color, s.style));
+        }
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
@@ -453,15 +729,21 @@ where
                 } else {
                     chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))
                 };
-                drawn
-                    .map_err(|e| e.to_string())?
-                    .label(label)
-                    .legend(move |(x, y)| {
-                        let line =
-                            PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
-                        let dot = Circle::new((x + 10, y), if few { 3 } else { 0 }, color.filled());
-                        EmptyElement::at((0, 0)) + line + dot
-                    })
+                let drawn = drawn.map_err(|e| e.to_string())?;
+                if s.label.is_empty() {
+                    continue;
+                }
+                drawn.label(label).legend(move |(x, y)| {
+                    let line = PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2));
+                    let dot = Circle::new((x + 10, y), if few { 3 } else { 0 }, color.filled());
+                    EmptyElement::at((0, 0)) + line + dot
+                })
+            }
+            Style::Markers if s.label.is_empty() => {
+                chart
+                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+                    .map_err(|e| e.to_string())?;
+                continue;
             }
             Style::Markers => chart
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
@@ -479,19 +761,22 @@ where
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled())),
         };
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .position(legend_corner(panel, xr, yr))
-        .draw()
-        .map_err(|e| e.to_string())?;
-    Ok(())
+    if o.legend == LegendAt::Inside {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .position(legend_corner(panel, xr, yr))
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok((entries, chart.plotting_area().get_pixel_range()))
 }
 
-/// A table of values over two swept keys, drawn as coloured cells with the values in them.
-#[derive(Clone, Debug)]
+/// A table of values over two swept keys, drawn as coloured cells with the values in them and
+/// a colour bar.
+#[derive(Clone, Debug, Default)]
 pub struct HeatMap {
     pub title: String,
     pub x_label: String,
@@ -500,9 +785,44 @@ pub struct HeatMap {
     pub y_levels: Vec<String>,
     /// `cells[y][x]`; NaN is drawn grey and written "-".
     pub cells: Vec<Vec<f64>>,
+    /// The text of each cell (`texts[y][x]`); empty: the value to four significant digits.
+    pub texts: Vec<Vec<String>>,
+    /// What the colour bar shows, with its unit.
+    pub colour_label: String,
+    /// A signed quantity: a diverging map centred on zero (blue below, red above); otherwise
+    /// a sequential one from the smallest value to the largest.
+    pub signed: bool,
 }
 
-/// Colour of `t` in [0, 1], from blue through white to red.
+/// Colour of `t` in [0, 1] on a sequential map (viridis: dark blue through green to yellow,
+/// its lightness rising with `t`; van der Walt & Smith 2015, five of its stops).
+fn sequential(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let x = t.clamp(0.0, 1.0) * 4.0;
+    let k = (x.floor() as usize).min(3);
+    let f = x - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Black or white, whichever reads on `c` (by its relative luminance).
+fn text_on(c: RGBColor) -> RGBColor {
+    let l = 0.2126 * c.0 as f64 + 0.7152 * c.1 as f64 + 0.0722 * c.2 as f64;
+    if l < 128.0 {
+        WHITE
+    } else {
+        BLACK
+    }
+}
+
+/// Colour of `t` in [0, 1], from blue through white (at ½) to red.
 fn diverging(t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
     let mix = |a: f64, b: f64, s: f64| (a + (b - a) * s).round() as u8;
@@ -539,12 +859,26 @@ where
         .copied()
         .filter(|v| v.is_finite())
         .collect();
-    let (lo, hi) = finite
+    let (mut lo, mut hi) = finite
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    let mut chart = ChartBuilder::on(&root)
+    if map.signed {
+        let m = lo.abs().max(hi.abs());
+        (lo, hi) = (-m, m);
+    }
+    let colour = |v: f64| {
+        let t = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+        if map.signed {
+            diverging(t)
+        } else {
+            sequential(t)
+        }
+    };
+    let (w, _) = root.dim_in_pixel();
+    let (main, bar) = root.split_horizontally(w - 120);
+    let mut chart = ChartBuilder::on(&main)
         .caption(&map.title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(45)
@@ -566,8 +900,8 @@ where
         .map_err(|e| e.to_string())?;
     for (j, row) in map.cells.iter().enumerate() {
         for (i, &v) in row.iter().enumerate() {
-            let colour = if v.is_finite() {
-                diverging(if hi > lo { (v - lo) / (hi - lo) } else { 0.5 })
+            let fill = if v.is_finite() {
+                colour(v)
             } else {
                 RGBColor(200, 200, 200)
             };
@@ -575,19 +909,19 @@ where
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(x, y), (x + 1.0, y + 1.0)],
-                    colour.filled(),
+                    fill.filled(),
                 )))
                 .map_err(|e| e.to_string())?;
-            let text = if v.is_finite() {
-                cell_label(v)
-            } else {
-                "-".into()
+            let text = match map.texts.get(j).and_then(|r| r.get(i)) {
+                Some(t) => t.clone(),
+                None if v.is_finite() => cell_label(v),
+                None => "-".into(),
             };
             chart
                 .draw_series(std::iter::once(Text::new(
                     text,
                     (x + 0.5, y + 0.5),
-                    ("sans-serif", 14).into_font().color(&BLACK).pos(
+                    ("sans-serif", 15).into_font().color(&text_on(fill)).pos(
                         plotters::style::text_anchor::Pos::new(
                             plotters::style::text_anchor::HPos::Center,
                             plotters::style::text_anchor::VPos::Center,
@@ -596,6 +930,34 @@ where
                 )))
                 .map_err(|e| e.to_string())?;
         }
+    }
+    // The colour bar: the map's range from bottom to top, labelled at its ends and middle.
+    if lo.is_finite() && hi.is_finite() {
+        let (_, h) = bar.dim_in_pixel();
+        let (top, bottom) = (50i32, h as i32 - 60);
+        let steps = 64;
+        for k in 0..steps {
+            let t0 = k as f64 / steps as f64;
+            let y0 = bottom - ((bottom - top) as f64 * (k + 1) as f64 / steps as f64) as i32;
+            let y1 = bottom - ((bottom - top) as f64 * t0) as i32;
+            bar.draw(&Rectangle::new(
+                [(14, y0), (34, y1)],
+                colour(lo + (hi - lo) * (t0 + 0.5 / steps as f64)).filled(),
+            ))
+            .map_err(|e| e.to_string())?;
+        }
+        let font = ("sans-serif", 13).into_font().color(&BLACK);
+        for (t, v) in [(0.0, lo), (0.5, 0.5 * (lo + hi)), (1.0, hi)] {
+            let y = bottom - ((bottom - top) as f64 * t) as i32;
+            bar.draw(&Text::new(cell_label(v), (40, y - 7), font.clone()))
+                .map_err(|e| e.to_string())?;
+        }
+        bar.draw(&Text::new(
+            map.colour_label.clone(),
+            (4, top - 30),
+            font.clone(),
+        ))
+        .map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| e.to_string())
 }
@@ -626,7 +988,7 @@ fn cell_label(v: f64) -> String {
 pub fn write_heat_map(stem: &Path, map: &HeatMap) -> Result<(), String> {
     register_font();
     let (w, h) = (
-        (160 + 110 * map.x_levels.len().max(1)).max(640) as u32,
+        (280 + 110 * map.x_levels.len().max(1)).max(760) as u32,
         (140 + 60 * map.y_levels.len().max(1)).max(480) as u32,
     );
     let png = stem.with_extension("png");

@@ -5,7 +5,9 @@ use super::page::Item;
 use super::render::caption;
 use super::runs::SavedRun;
 use super::snapshots;
-use crate::io::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
+use crate::io::plot::{
+    write_heat_map, write_layout, Axes, Cell, HeatMap, LegendAt, Options, Panel, Row, Series,
+};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -25,7 +27,7 @@ pub fn render(
             .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
     };
     let mut items = Vec::new();
-    let mut table = String::from("| case | φ (deg) | E (MPa) | contact (s) | final tilt (deg) | toppled | final centre dx, dy, dz (m) | status |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut table = String::from("| case | φ (deg) | E (MPa) | contact (s) | 45° tilt at (s) | final tilt (deg, + forwards) | toppled | final centre dx, dy, dz (m) | status |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     let mut reproduce = Vec::new();
     for scenario in ["impact-x0", "impact-x1.2"] {
         let mine: Vec<&super::plan::ImpactCase> =
@@ -36,7 +38,9 @@ pub fn render(
         youngs.sort_by(|a, b| a.total_cmp(b));
         youngs.dedup();
         let mut contact = vec![vec![f64::NAN; phis.len()]; youngs.len()];
-        let mut tilt = contact.clone();
+        let (mut t45, mut tilt) = (contact.clone(), contact.clone());
+        let mut tilt_text = vec![vec![String::from("-"); phis.len()]; youngs.len()];
+        let mut tray: Option<Series> = None;
         let mut used = Vec::new();
         let mut burial: Vec<Series> = Vec::new();
         // The deposit drawn under the footprints: the middle case of the grid.
@@ -49,14 +53,28 @@ pub fn render(
                     .and_then(|v| v.last().copied())
                     .unwrap_or(f64::NAN)
             };
-            let (t_contact, t_final) = (r.metric("body_contact_time"), r.metric("body_final_tilt"));
-            let toppled = direction(crate::observe::body::toppling(last("axis_x")));
+            let t_contact = r.metric("body_contact_time");
+            let t_final = r.metric("body_final_tilt_signed");
+            let topple = crate::observe::body::toppling(last("axis_x"));
+            let toppled = direction(topple);
             let (i, j) = (
                 phis.iter().position(|&p| p == c.phi).unwrap_or(0),
                 youngs.iter().position(|&e| e == c.young).unwrap_or(0),
             );
             contact[j][i] = t_contact;
+            t45[j][i] = r.metric("body_time_to_45deg");
             tilt[j][i] = t_final;
+            tilt_text[j][i] = format!(
+                "{t_final:+.1}° {}",
+                match topple {
+                    t if t > 0.5 => "fwd",
+                    t if t < -0.5 => "back",
+                    _ => "upright",
+                }
+            );
+            if tray.is_none() {
+                tray = tray_outline(&r.summary.parameters);
+            }
             if (t_contact - SEED_CONTACT_S).abs() <= 0.1 {
                 reproduce.push(format!(
                     "{scenario} φ = {}°, E = {} MPa",
@@ -66,9 +84,10 @@ pub fn render(
             }
             let _ = writeln!(
                 table,
-                "| {scenario} | {} | {} | {t_contact:.2} | {t_final:.1} | {toppled} | {:.2}, {:.2}, {:.2} | {} |",
+                "| {scenario} | {} | {} | {t_contact:.2} | {:.2} | {t_final:+.1} | {toppled} | {:.2}, {:.2}, {:.2} | {} |",
                 c.phi,
                 c.young / 1e6,
+                t45[j][i],
                 last("dx_m"),
                 last("dy_m"),
                 last("dz_m"),
@@ -99,7 +118,7 @@ pub fn render(
                     .collect();
                 if !body.is_empty() {
                     burial.push(Series::line(
-                        &format!("body, φ = {}°, E = {} MPa", c.phi, c.young / 1e6),
+                        &format!("φ = {}°, E = {} MPa: {t_final:+.0}°", c.phi, c.young / 1e6),
                         footprint(&body),
                     ));
                 }
@@ -110,14 +129,54 @@ pub fn render(
         }
         let stem_name = scenario.replace('.', "_");
         let levels = |v: &[f64], scale: f64| v.iter().map(|x| format!("{}", x / scale)).collect();
-        for (what, cells, label) in [
+        // At X = 0 the body stands at the block's toe, so contact is at t = 0 by construction:
+        // its map is the time to 45° of tilt instead.
+        let first = if scenario == "impact-x0" {
+            (
+                "t45",
+                t45,
+                format!("{scenario}: time to 45° of tilt (s)"),
+                "45° at (s)",
+            )
+        } else {
             (
                 "contact",
                 contact,
                 format!("{scenario}: contact time (s; the seed: ≈ {SEED_CONTACT_S} s)"),
+                "contact (s)",
+            )
+        };
+        let maps = [
+            (first.0, first.1, first.2, first.3, false, Vec::new()),
+            (
+                "tilt",
+                tilt,
+                format!("{scenario}: final tilt (deg, + forwards, − backwards)"),
+                "tilt (deg)",
+                true,
+                tilt_text,
             ),
-            ("tilt", tilt, format!("{scenario}: final tilt (deg)")),
-        ] {
+        ];
+        for (what, cells, label, bar, signed, texts) in maps {
+            let texts = if texts.is_empty() {
+                // Outputs every 0.02 s: two decimals.
+                cells
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|v| {
+                                if v.is_finite() {
+                                    format!("{v:.2}")
+                                } else {
+                                    "-".into()
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect()
+            } else {
+                texts
+            };
             let stem = out.join(format!("study_{stem_name}_{what}"));
             write_heat_map(
                 &stem,
@@ -128,6 +187,9 @@ pub fn render(
                     x_levels: levels(&phis, 1.0),
                     y_levels: levels(&youngs, 1e6),
                     cells,
+                    texts,
+                    colour_label: bar.into(),
+                    signed,
                 },
             )?;
             items.push(Item::figure(
@@ -136,24 +198,33 @@ pub fn render(
                 &caption(&used, &format!("`{scenario}` (PMS `recommended`) over the soil's friction angle and Young's modulus; each cell one run.")),
             ));
         }
+        burial.extend(tray.take());
         let stem = out.join(format!("study_{stem_name}_burial"));
-        write_grid(
+        write_layout(
             &stem,
-            &[(
-                Panel::new(
-                    &format!("{scenario}: where the body ends up (plan view)"),
-                    "x (m)",
-                    "z (m)",
-                    burial,
-                ),
-                Axes::Equal,
-            )],
-            1,
+            &[Row {
+                height: 560,
+                cells: vec![Cell::new(
+                    Panel::new(
+                        &format!("{scenario}: where the body ends up, seen from above"),
+                        "x (m)",
+                        "z (m)",
+                        burial,
+                    ),
+                    Axes::Equal,
+                )
+                .with(Options {
+                    legend: LegendAt::Outside,
+                    flip_y: true,
+                    ..Options::default()
+                })],
+            }],
+            1000,
         )?;
         items.push(Item::figure(
             &format!("{scenario}: burial map"),
             &stem,
-            &caption(&used, "Plan view at the end of each run: the deposit of the grid's middle case (dots) and the footprint of the body for every case (the outline of its particles seen from above, as it lies)."),
+            &caption(&used, "Plan view at the end of each run, seen from above (x to the right, +z down the page): the tray's inner outline, the deposit of the grid's middle case (dots) and the footprint of the body for every case (the outline of its particles as it lies), labelled with its signed final tilt (+ forwards, − backwards)."),
         ));
     }
     items.push(Item::table("Impact study", &table));
@@ -169,6 +240,25 @@ pub fn render(
         },
     ));
     Ok(items)
+}
+
+/// The inner outline of a scene's first tank (`walls[0]`), seen from above, as a closed line.
+pub fn tray_outline(parameters: &serde_json::Value) -> Option<Series> {
+    let w = &parameters["walls"][0];
+    let get = |k: &str, i: usize| w[k][i].as_f64();
+    let (x0, z0, x1, z1) = (
+        get("min", 0)?,
+        get("min", 2)?,
+        get("max", 0)?,
+        get("max", 2)?,
+    );
+    Some(
+        Series::line(
+            "tray (inner walls)",
+            vec![(x0, z0), (x1, z0), (x1, z1), (x0, z1), (x0, z0)],
+        )
+        .colored((90, 90, 90)),
+    )
 }
 
 /// The words for a toppling direction of `observe::body::toppling`.

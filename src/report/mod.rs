@@ -175,7 +175,14 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     }
     sections.push((
         "Performance".to_string(),
-        render::performance(&figures, &studies, &runs)?,
+        render::performance(
+            &figures,
+            &studies,
+            &runs,
+            std::fs::read_to_string(opts.out.join("bench").join("bench.csv"))
+                .ok()
+                .as_deref(),
+        )?,
     ));
     let fresh = runs.iter().filter(|r| r.fresh).count();
     let intro = format!(

@@ -147,18 +147,18 @@ pub fn studies(paper: bool) -> Vec<Study> {
                         })
                         .collect();
                     let packing = if lattice == "fcc" {
-                        "hexagonal"
+                        "fcc (hexagonal in a plane)"
                     } else {
-                        "square"
+                        "cubic (square in a plane)"
                     };
-                    (format!("{packing}, correction {correction}"), runs)
+                    (format!("lattice {packing}, correction {correction}"), runs)
                 })
                 .collect(),
         },
         Study {
             scenario: "dam-break",
             error_metric: "front_rms_rel_error_offset",
-            error_label: "front RMS relative error, fitted clock offset (-)",
+            error_label: "front RMS relative error after a fitted clock offset (-)",
             methods: ["fourtakas", "none"]
                 .iter()
                 .map(|&diff| {

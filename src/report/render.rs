@@ -5,7 +5,7 @@ use super::page::Item;
 use super::plan::{Case, Study};
 use super::runs::SavedRun;
 use super::snapshots;
-use crate::io::plot::{write_grid, Axes, Panel, Series};
+use crate::io::plot::{write_layout, Axes, Cell, LegendAt, Options, Panel, Row, Series};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -84,15 +84,29 @@ pub fn fig2(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
                 }
             }
         }
+        // The tray's inner box: the side view leaves out the side walls (they would project
+        // onto the floor and thicken it), the top view the floor.
+        let wall = &r.summary.parameters["walls"][0];
+        let inner = |k: &str, i: usize| wall[k][i].as_f64().unwrap_or(f64::NAN);
+        let (z0, z1) = (inner("min", 2), inner("max", 2));
+        let (x0, x1) = (inner("min", 0) - 0.4, inner("max", 0) + 0.4);
         let mut side = Vec::new();
         let mut top = Vec::new();
-        for (t, file) in &picks {
+        for (k, (t, file)) in picks.iter().enumerate() {
             let (pos, kind) = snapshots::read(&r.dir.join(file))?;
-            let view = |a: usize, b: usize, skip_floor: bool| {
+            let view = |a: usize, b: usize, top_view: bool| {
+                let keep = |x: &[f64; 3], k: u8| {
+                    k != 1
+                        || if top_view {
+                            x[1] >= 0.0
+                        } else {
+                            x[2] > z0 && x[2] < z1
+                        }
+                };
                 let pick = |k: u8| {
                     pos.iter()
                         .zip(&kind)
-                        .filter(|(x, &kk)| kk == k && !(skip_floor && k == 1 && x[1] < 0.0))
+                        .filter(|(x, &kk)| kk == k && keep(x, k))
                         .map(|(x, _)| (x[a], x[b]))
                         .collect::<Vec<_>>()
                 };
@@ -102,39 +116,80 @@ pub fn fig2(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
                     Series::dots("body", pick(2)).colored((200, 30, 30)),
                 ]
             };
-            side.push((
-                Panel::new(
-                    &format!("side, t = {t:.2} s"),
-                    "x (m)",
-                    "y (m)",
-                    view(0, 1, false),
-                ),
-                Axes::Equal,
-            ));
-            top.push((
-                Panel::new(
-                    &format!("from above, t = {t:.2} s"),
-                    "x (m)",
-                    "z (m)",
-                    view(0, 2, true),
-                ),
-                Axes::Equal,
-            ));
+            let legend = if k == 0 {
+                LegendAt::Inside
+            } else {
+                LegendAt::Hidden
+            };
+            side.push(
+                Cell::new(
+                    Panel::new(
+                        &format!("side, t = {t:.2} s"),
+                        "x (m)",
+                        "y (m)",
+                        view(0, 1, false),
+                    ),
+                    Axes::Equal,
+                )
+                .with(Options {
+                    legend,
+                    x_range: Some((x0, x1)),
+                    y_range: Some((-0.4, 3.2)),
+                    ..Options::default()
+                }),
+            );
+            top.push(
+                Cell::new(
+                    Panel::new(
+                        &format!("from above, t = {t:.2} s"),
+                        "x (m)",
+                        "z (m)",
+                        view(0, 2, true),
+                    ),
+                    Axes::Equal,
+                )
+                .with(Options {
+                    legend: LegendAt::Hidden,
+                    flip_y: true,
+                    ..Options::default()
+                }),
+            );
         }
-        let cols = side.len();
-        side.extend(top);
+        let mut rows = Vec::new();
+        for pair in side.chunks(2) {
+            rows.push(Row {
+                height: 330,
+                cells: pair.to_vec(),
+            });
+        }
+        for pair in top.chunks(2) {
+            rows.push(Row {
+                height: 560,
+                cells: pair.to_vec(),
+            });
+        }
         let stem = out.join(format!("fig2_{}", name.replace('.', "_")));
-        write_grid(&stem, &side, cols)?;
+        write_layout(&stem, &rows, 1280)?;
         items.push(Item::figure(
             &format!("Fig. 2 — {name}: deformation"),
             &stem,
-            &caption(&[r], &format!("Particles of {} coloured by material (soil, body, wall), from the side (top row) and from above (bottom row, the floor left out) at {} times; each picture thinned to one particle per 2 × 2 pixels.", what(r), picks.len())),
+            &caption(&[r], &format!("Particles of {} coloured by material (soil, body, wall) at {} times: from the side (the first rows; the tray's side walls left out) and from above (the last rows, +z down the page as seen from above; the floor left out); each picture thinned to one particle per 2 × 2 pixels.", what(r), picks.len())),
         ));
     }
     Ok(items)
 }
 
-/// Fig. 3: the body's centre displacement against time, contact time marked.
+/// The body's tilt with the sign of its toppling: + when its long axis leans towards +x.
+fn signed_tilt(r: &SavedRun) -> Vec<f64> {
+    let tilt = r.column("body_tilt_deg").unwrap_or_default();
+    let ax = r.column("body_axis_x").unwrap_or_default();
+    tilt.iter()
+        .zip(ax.iter().chain(std::iter::repeat(&0.0)))
+        .map(|(&t, &a)| if a < 0.0 { -t } else { t })
+        .collect()
+}
+
+/// Fig. 3: the body's centre displacement and signed tilt against time, contact marked.
 pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
     let mut items = Vec::new();
     for name in ["impact-x1.2", "impact-x0"] {
@@ -142,15 +197,34 @@ pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
         if chosen.is_empty() {
             continue;
         }
-        let mut panels = Vec::new();
+        // One time axis and one displacement axis for every run of the impact.
+        let t_max = chosen
+            .iter()
+            .filter_map(|r| r.column("time_s").and_then(|t| t.last().copied()))
+            .fold(0.0f64, f64::max);
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        let (mut tilt_lo, mut tilt_hi) = (-10.0f64, 10.0f64);
+        for r in &chosen {
+            for c in ["dx", "dy", "dz"] {
+                for v in r.column(&format!("body_{c}_m")).unwrap_or_default() {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            for v in signed_tilt(r) {
+                tilt_lo = tilt_lo.min(v);
+                tilt_hi = tilt_hi.max(v);
+            }
+        }
+        let pad = 0.05 * (hi - lo).max(1e-3);
+        let (lo, hi) = (lo - pad, hi + pad);
+        let (tilt_lo, tilt_hi) = (tilt_lo - 5.0, tilt_hi + 5.0);
+        let mut rows = Vec::new();
         for r in &chosen {
             let t = r.column("time_s").unwrap_or_default();
             let mut series = Vec::new();
-            let (mut lo, mut hi) = (0.0f64, 0.0f64);
             for c in ["dx", "dy", "dz"] {
                 let v = r.column(&format!("body_{c}_m")).unwrap_or_default();
-                lo = v.iter().copied().fold(lo, f64::min);
-                hi = v.iter().copied().fold(hi, f64::max);
                 series.push(Series::line(
                     &format!("{c} (m)"),
                     t.iter().copied().zip(v).collect(),
@@ -167,37 +241,69 @@ pub fn fig3(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
                     .map(|(&time, _)| time)
                     .unwrap_or(f64::NAN);
             }
-            if tc.is_finite() {
-                series.push(Series::line(
-                    &format!("contact, t = {tc:.2} s"),
-                    vec![(tc, lo), (tc, hi)],
-                ));
-            }
             let variant = r.summary.parameters["bodies"][0]["variant"]
                 .as_str()
                 .unwrap_or("");
             let status = if r.completed() {
                 String::new()
             } else {
-                " (stopped early)".into()
+                ", stopped early".into()
             };
-            panels.push((
-                Panel::new(
-                    &format!("{name}, {variant}{status}"),
-                    "time (s)",
-                    "centre displacement (m)",
-                    series,
-                ),
-                Axes::Linear,
-            ));
+            let contact_line =
+                |a: f64, b: f64| Series::line("", vec![(tc, a), (tc, b)]).colored((170, 170, 170));
+            let when = if tc > 0.0 {
+                format!("; contact at {tc:.2} s (grey)")
+            } else {
+                "; in contact from the start".into()
+            };
+            if tc > 0.0 {
+                series.insert(0, contact_line(lo, hi));
+            }
+            let options = |y: (f64, f64)| Options {
+                x_range: Some((0.0, t_max)),
+                y_range: Some(y),
+                ..Options::default()
+            };
+            let mut tilt = vec![Series::line(
+                "tilt (deg, + forwards)",
+                t.iter().copied().zip(signed_tilt(r)).collect(),
+            )
+            .colored((148, 103, 189))];
+            if tc > 0.0 {
+                tilt.insert(0, contact_line(tilt_lo, tilt_hi));
+            }
+            rows.push(Row {
+                height: 420,
+                cells: vec![
+                    Cell::new(
+                        Panel::new(
+                            &format!("{name}, {variant}{status}{when}"),
+                            "time (s)",
+                            "centre displacement (m)",
+                            series,
+                        ),
+                        Axes::Linear,
+                    )
+                    .with(options((lo, hi))),
+                    Cell::new(
+                        Panel::new(
+                            &format!("{name}, {variant}: tilt"),
+                            "time (s)",
+                            "tilt of the long axis (deg)",
+                            tilt,
+                        ),
+                        Axes::Linear,
+                    )
+                    .with(options((tilt_lo, tilt_hi))),
+                ],
+            });
         }
         let stem = out.join(format!("fig3_{}", name.replace('.', "_")));
-        let n = panels.len();
-        write_grid(&stem, &panels, n)?;
+        write_layout(&stem, &rows, 1280)?;
         items.push(Item::figure(
-            &format!("Fig. 3 — {name}: body displacement"),
+            &format!("Fig. 3 — {name}: body displacement and tilt"),
             &stem,
-            &caption(&chosen, "Displacement dx, dy, dz of the body's mass centre from its initial position against time; the vertical line marks the first contact of the soil with the body. A run marked \"stopped early\" ended at a blow-up check (see its summary)."),
+            &caption(&chosen, "Displacement dx, dy, dz of the body's mass centre from its initial position (left) and the tilt of its long axis, + when it leans towards +x, forwards (right), against time; the grey line marks the first contact of the soil with the body. The runs of one impact share their axes. A run marked \"stopped early\" ended at a blow-up check (see its summary)."),
         ));
     }
     Ok(items)
@@ -209,7 +315,7 @@ pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
         return Ok(Vec::new());
     }
     let chosen: Vec<&SavedRun> = runs.iter().collect();
-    let mut series = Vec::new();
+    let mut lines = Vec::new();
     let mut table = String::from("| variant | drift rate (m/s) | R² | settlement (m) | status |\n| --- | --- | --- | --- | --- |\n");
     for r in &chosen {
         let variant = r.summary.parameters["bodies"][0]["variant"]
@@ -219,10 +325,6 @@ pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
         let rate = r.metric("body_drift_rate");
         let t = r.column("time_s").unwrap_or_default();
         let dy = r.column("body_dy_m").unwrap_or_default();
-        series.push(Series::line(
-            &format!("{variant} ({rate:.2e} m/s)"),
-            t.into_iter().zip(dy).collect(),
-        ));
         let _ = writeln!(
             table,
             "| {variant} | {rate:.3e} | {:.4} | {:.3e} | {} |",
@@ -230,21 +332,15 @@ pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
             r.metric("body_settlement"),
             r.summary.status
         );
+        lines.push(crate::compare::VariantLine {
+            variant,
+            drift_rate: rate,
+            dy: t.into_iter().zip(dy).collect(),
+            status: r.summary.status.clone(),
+        });
     }
     let stem = out.join("fig4_resting_body_variants");
-    write_grid(
-        &stem,
-        &[(
-            Panel::new(
-                "resting body: vertical displacement",
-                "time (s)",
-                "dy (m)",
-                series,
-            ),
-            Axes::Linear,
-        )],
-        1,
-    )?;
+    crate::compare::variants_figure(&stem, "resting body", &lines)?;
     let window = chosen
         .first()
         .map(|r| r.summary.parameters["bodies"][0]["drift_window"].to_string())
@@ -253,7 +349,7 @@ pub fn fig4(out: &Path, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
         Item::figure(
             "Fig. 4 — resting body under every PMS variant",
             &stem,
-            &caption(&chosen, &format!("Vertical displacement dy of the body's mass centre against time, one line per PMS variant; the legend gives the drift rate, the slope of a least-squares line through dy(t) over {window} s. Runs: `resting-body` at Δd = {} m, one per variant.", chosen.first().map(|r| r.summary.parameters["numerics"]["spacing"].to_string()).unwrap_or_default())),
+            &caption(&chosen, &format!("Vertical displacement dy of the body's mass centre against time, one line per PMS variant, in mm: every variant (left) and, on a scale they can be told apart on, those within three times the median largest |dy| (right); the legend gives the drift rate, the slope of a least-squares line through dy(t) over {window} s. Runs: `resting-body` at Δd = {} m, one per variant.", chosen.first().map(|r| r.summary.parameters["numerics"]["spacing"].to_string()).unwrap_or_default())),
         ),
         Item::table("Drift rate by variant", &table),
     ])
@@ -295,6 +391,7 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
     let mut csv = String::from("method,spacing_m,particles,wall_s,error,status\n");
     let mut table = String::from("| method | Δd (m) | particles | wall (s) | error | order in Δd | order in wall time |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     let (mut by_wall, mut by_dx) = (Vec::new(), Vec::new());
+    let mut spacings: Vec<f64> = Vec::new();
     let mut used = Vec::new();
     let mut uncertainty = String::from("| method | three finest Δd (m) | observed order | Richardson-extrapolated | GCI of the finest |\n| --- | --- | --- | --- | --- |\n");
     for (method, list) in &st.methods {
@@ -352,47 +449,98 @@ pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, Str
                 p.3
             );
         }
+        // A run that stopped (a blow-up check) has no error: named in the legend.
+        let stopped: Vec<String> = list
+            .iter()
+            .filter_map(|(dx, spec)| get(spec).map(|r| (dx, r)))
+            .filter(|(_, r)| !r.completed() || !error_of(r, st.error_metric).is_finite())
+            .map(|(dx, _)| format!("{dx:.4}"))
+            .collect();
+        let label = if stopped.is_empty() {
+            method.clone()
+        } else {
+            format!("{method} (blew up at Δd {} m)", stopped.join(", "))
+        };
+        let finite: Vec<_> = pts.iter().filter(|p| p.3.is_finite()).collect();
         by_wall.push(Series::line(
-            method,
-            pts.iter().map(|p| (p.2, p.3)).collect(),
+            &label,
+            finite.iter().map(|p| (p.2, p.3)).collect(),
         ));
         by_dx.push(Series::line(
-            method,
-            pts.iter().map(|p| (p.0, p.3)).collect(),
+            &label,
+            finite.iter().map(|p| (p.0, p.3)).collect(),
         ));
+        spacings.extend(dxs.iter().copied());
+    }
+    // Reference slopes of order 1 and 2 over the spacings, through the middle of the errors.
+    spacings.sort_by(|a, b| a.total_cmp(b));
+    spacings.dedup();
+    let mut errs: Vec<f64> = by_dx
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|e| *e > 0.0)
+        .collect();
+    errs.sort_by(|a, b| a.total_cmp(b));
+    if let (Some(&lo), Some(&hi), Some(&mid)) =
+        (spacings.first(), spacings.last(), errs.get(errs.len() / 2))
+    {
+        for (order, shade) in [(1, 150u8), (2, 200u8)] {
+            by_dx.push(
+                Series::line(
+                    &format!("order {order} (reference)"),
+                    vec![(lo, mid * (lo / hi).powi(order)), (hi, mid)],
+                )
+                .colored((shade, shade, shade)),
+            );
+        }
     }
     let stem = out.join(format!("error_vs_time_{}", st.scenario));
     crate::io::atomic_write(&stem.with_extension("csv"), csv.as_bytes())
         .map_err(|e| e.to_string())?;
-    write_grid(
+    let legend = Options {
+        legend: LegendAt::Outside,
+        ..Options::default()
+    };
+    write_layout(
         &stem,
-        &[
-            (
-                Panel::new(
-                    &format!("{}: error against run time", st.scenario),
-                    "wall time (s)",
-                    st.error_label,
-                    by_wall,
-                ),
-                Axes::LogLog,
-            ),
-            (
-                Panel::new(
-                    &format!("{}: error against resolution", st.scenario),
-                    "spacing Δd (m)",
-                    st.error_label,
-                    by_dx,
-                ),
-                Axes::LogLog,
-            ),
-        ],
-        2,
+        &[Row {
+            height: 500,
+            cells: vec![
+                Cell::new(
+                    Panel::new(
+                        &format!("{}: error against run time", st.scenario),
+                        "wall time (s)",
+                        st.error_label,
+                        by_wall,
+                    ),
+                    Axes::LogLog,
+                )
+                .with(Options {
+                    legend: LegendAt::Hidden,
+                    ..Options::default()
+                }),
+                Cell::new(
+                    Panel::new(
+                        &format!("{}: error against resolution", st.scenario),
+                        "spacing Δd (m)",
+                        st.error_label,
+                        by_dx,
+                    ),
+                    Axes::LogLog,
+                )
+                .with(Options {
+                    x_ticks: spacings.clone(),
+                    ..legend
+                }),
+            ],
+        }],
+        1600,
     )?;
     Ok(vec![
         Item::figure(
             &format!("Error against run time — {}", st.scenario),
             &stem,
-            &caption(&used, &format!("{} of `{}` against the wall time of the run ({}; the report makes its runs side by side, so a run shares the machine with another and times are indicative) and against the spacing, log-log, one line per method; the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, threads_used(used.iter().copied()), stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
+            &caption(&used, &format!("{} of `{}` against the wall time of the run ({}; the report makes its runs side by side, so a run shares the machine with another and times are indicative) and against the spacing, log-log, one line per method (the legend, right, serves both panels; grey lines: orders 1 and 2 for reference; the spacings are labelled); the observed orders are least-squares slopes of log error over log Δd and over log wall time. Data: `{}`.", st.error_label, st.scenario, threads_used(used.iter().copied()), stem.with_extension("csv").file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default())),
         ),
         Item::table(&format!("Convergence — {}", st.scenario), &table),
         Item::table(
@@ -488,7 +636,12 @@ pub fn stability(out: &Path, cases: &[Case], runs: &[SavedRun]) -> Result<Vec<It
 }
 
 /// Speed of every run and run time against particle count.
-pub fn performance(out: &Path, studies: &[Study], runs: &[SavedRun]) -> Result<Vec<Item>, String> {
+pub fn performance(
+    out: &Path,
+    studies: &[Study],
+    runs: &[SavedRun],
+    bench_csv: Option<&str>,
+) -> Result<Vec<Item>, String> {
     let mut table = String::from("| scenario | run | particles | steps | wall (s) | M particle-steps/s | M interactions/s | wall s per simulated s |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     let mut csv = String::from("scenario,run,particles,steps,wall_s,particle_steps_per_s,interactions_per_s,wall_s_per_simulated_s\n");
     let mut seen = Vec::new();
@@ -540,24 +693,108 @@ pub fn performance(out: &Path, studies: &[Study], runs: &[SavedRun]) -> Result<V
             series.push(Series::line(&format!("{} ({method})", st.scenario), pts));
         }
     }
+    // Linear cost for reference: through the first series' largest run, over the sizes shown.
+    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.clone()).collect();
+    if let Some(&(n_ref, t_ref)) = all.iter().max_by(|a, b| a.0.total_cmp(&b.0)) {
+        let n_min = all.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        series.push(
+            Series::line(
+                "linear cost (reference)",
+                vec![(n_min, t_ref * n_min / n_ref), (n_ref, t_ref)],
+            )
+            .colored((170, 170, 170)),
+        );
+    }
     let stem = out.join("performance_scaling");
     crate::io::atomic_write(&out.join("performance.csv"), csv.as_bytes())
         .map_err(|e| e.to_string())?;
-    write_grid(
-        &stem,
-        &[(
-            Panel::new(
-                "run time per step against particle count",
-                "particles",
-                "wall time per step (s)",
-                series,
-            ),
-            Axes::LogLog,
-        )],
-        1,
-    )?;
+    let mut cells = vec![Cell::new(
+        Panel::new(
+            "the report's runs: time per step",
+            "particles",
+            "wall time per step (s)",
+            series,
+        ),
+        Axes::LogLog,
+    )
+    .with(Options {
+        legend: LegendAt::Outside,
+        ..Options::default()
+    })];
+    let mut bench_note = "the speed of a step on larger scenes is measured by `cargo run --release -- bench` (no `reports/bench/bench.csv` was there to draw)".to_string();
+    if let Some(text) = bench_csv {
+        let bench = bench_series(text);
+        if !bench.is_empty() {
+            bench_note = "right: the rows of `reports/bench/bench.csv` (`cargo run --release -- bench`), M particle-steps/s of each bench scene against its size, 2 threads solid and 1 thread in the lighter shade; a flat line is linear cost".to_string();
+            cells.push(
+                Cell::new(
+                    Panel::new(
+                        "bench: speed of a step",
+                        "particles",
+                        "M particle-steps/s",
+                        bench,
+                    ),
+                    Axes::LogLog,
+                )
+                .with(Options {
+                    legend: LegendAt::Outside,
+                    ..Options::default()
+                }),
+            );
+        }
+    }
+    let width = 900 * cells.len() as u32;
+    write_layout(&stem, &[Row { height: 520, cells }], width)?;
     Ok(vec![
-        Item::figure("Performance — run time against particle count", &stem, &caption(&[], &format!("Wall time per step ({}, runs side by side) against the number of particles for the resolution series of each validation scenario (first method of each). Linear cost is a line of slope 1. Data: `performance.csv`; the speed of a step on larger scenes is measured by `cargo run --release -- bench`.", threads_used(runs)))),
+        Item::figure("Performance — run time against particle count", &stem, &caption(&[], &format!("Left: wall time per step ({}, runs side by side) against the number of particles for the resolution series of each validation scenario (first method of each), with a line of linear cost for reference; {bench_note}. Data: `performance.csv`.", threads_used(runs)))),
         Item::table("Speed of every run of the report", &table),
     ])
+}
+
+/// The bench's rows as lines: per scene and thread count, M particle-steps/s against size.
+fn bench_series(csv: &str) -> Vec<Series> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let (Some(scene), Some(threads), Some(particles), Some(speed)) = (
+        col("scene"),
+        col("threads"),
+        col("particles"),
+        col("particle_steps_per_s"),
+    ) else {
+        return Vec::new();
+    };
+    let mut by: std::collections::BTreeMap<(String, String), Vec<(f64, f64)>> =
+        std::collections::BTreeMap::new();
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let (Some(n), Some(v)) = (
+            f.get(particles).and_then(|x| x.parse::<f64>().ok()),
+            f.get(speed).and_then(|x| x.parse::<f64>().ok()),
+        ) else {
+            continue;
+        };
+        let key = (f[scene].to_string(), f[threads].to_string());
+        by.entry(key).or_default().push((n, v / 1e6));
+    }
+    let scenes: Vec<String> = by
+        .keys()
+        .map(|k| k.0.clone())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let mut out = Vec::new();
+    for ((name, threads), mut pts) in by {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let k = scenes.iter().position(|s| *s == name).unwrap_or(0);
+        let (r, g, b) = crate::io::plot::palette(k);
+        let colour = if threads == "1" {
+            let light = |c: u8| ((c as u16 + 2 * 255) / 3) as u8;
+            (light(r), light(g), light(b))
+        } else {
+            (r, g, b)
+        };
+        out.push(Series::line(&format!("{name}, {threads} thr"), pts).colored(colour));
+    }
+    out
 }

@@ -2,7 +2,10 @@
 //! swept key and, for two keys, a heat map with the values written in its cells.
 
 use super::Sweep;
-use crate::io::plot::{write_grid, write_heat_map, Axes, HeatMap, Panel, Series};
+use crate::io::plot::{
+    write_grid, write_heat_map, write_layout, Axes, Cell, HeatMap, LegendAt, Options, Panel, Row,
+    Series,
+};
 use crate::report::runs::SavedRun;
 use crate::report::snapshots;
 use std::collections::BTreeSet;
@@ -94,8 +97,12 @@ pub fn write(
 /// its particles seen from above), labelled with its seed, toppling direction and signed tilt.
 fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<(), String> {
     let mut series = Vec::new();
+    let mut tray = None;
     for (values, run) in sweep.cases.iter().zip(runs) {
         let Some(r) = run else { continue };
+        if tray.is_none() {
+            tray = crate::report::impact::tray_outline(&r.summary.parameters);
+        }
         let Some((_, file)) = snapshots::index(&r.dir).last().cloned() else {
             continue;
         };
@@ -138,17 +145,30 @@ fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<()
     if series.is_empty() {
         return Ok(());
     }
+    let members = series.len() - 1;
+    series.extend(tray);
     let panel = Panel::new(
         &format!(
-            "{}: where the body ends up, {} members (plan view)",
-            sweep.scenario,
-            series.len() - 1
+            "{}: where the body ends up, {members} members, seen from above",
+            sweep.scenario
         ),
         "x (m)",
         "z (m)",
         series,
     );
-    write_grid(&dir.join("footprints"), &[(panel, Axes::Equal)], 1)
+    let cell = Cell::new(panel, Axes::Equal).with(Options {
+        legend: LegendAt::Outside,
+        flip_y: true,
+        ..Options::default()
+    });
+    write_layout(
+        &dir.join("footprints"),
+        &[Row {
+            height: 560,
+            cells: vec![cell],
+        }],
+        1000,
+    )
 }
 
 /// The spread of each metric over an ensemble's finished members: their count, mean, sample
@@ -305,6 +325,8 @@ fn figures(
                 x_levels: xs,
                 y_levels: ys,
                 cells,
+                colour_label: metric.to_string(),
+                ..HeatMap::default()
             },
         )?;
     }

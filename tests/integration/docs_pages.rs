@@ -245,7 +245,10 @@ fn the_readme_results_are_the_published_reports() {
     let page = std::fs::read_to_string(root().join("docs/validation.md")).unwrap();
     let ours = block(&readme).expect("README.md has the results markers");
     let theirs = block(&page).expect("docs/validation.md has the results markers");
-    assert!(ours.lines().count() >= 5, "the README's results table is empty");
+    assert!(
+        ours.lines().count() >= 5,
+        "the README's results table is empty"
+    );
     assert_eq!(
         ours, theirs,
         "README.md's results differ from docs/validation.md's: run `cargo run --release -- report --studies --publish docs`"

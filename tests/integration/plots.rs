@@ -87,7 +87,7 @@ fn every_report_figure_renders_from_a_tiny_run() {
             .unwrap();
     assert_eq!(study_items.len(), 5);
     for stem in [
-        "study_impact-x0_contact",
+        "study_impact-x0_t45",
         "study_impact-x0_tilt",
         "study_impact-x0_burial",
     ] {
@@ -99,7 +99,13 @@ fn every_report_figure_renders_from_a_tiny_run() {
         render::fig4(&figures, std::slice::from_ref(&run)).unwrap(),
         render::study(&figures, &study, &all).unwrap(),
         render::stability(&figures, &[case], &all).unwrap(),
-        render::performance(&figures, std::slice::from_ref(&study), &all).unwrap(),
+        render::performance(
+            &figures,
+            std::slice::from_ref(&study),
+            &all,
+            Some("scene,threads,particles,particle_steps_per_s\nwater,2,3000,2e6\nwater,2,200000,3e6\nwater,1,3000,1e6\nwater,1,200000,1.6e6\n"),
+        )
+        .unwrap(),
     ];
     for (k, list) in items.iter().enumerate() {
         assert!(!list.is_empty(), "renderer {k} gave nothing");
@@ -144,4 +150,48 @@ fn every_report_figure_renders_from_a_tiny_run() {
     assert!(!text.contains(".svg"));
     page::publish(&docs, "tiny report", &sections).unwrap();
     assert!(std::fs::read(&page).unwrap() == first);
+}
+
+#[test]
+fn layouts_with_log_ticks_an_outside_legend_and_a_flipped_axis_render() {
+    use sphpms::io::plot::{write_layout, Axes, Cell, LegendAt, Options, Row};
+    let dir = crate::common::temp_dir("plot-layout");
+    let log = Panel::new(
+        "error against spacing",
+        "spacing (m)",
+        "error (-)",
+        vec![
+            Series::line("method a", vec![(0.15, 1e-3), (0.1, 5e-4), (0.075, 2e-4)]),
+            Series::line("method b", vec![(0.15, 2e-7), (0.1, 1e-8), (0.075, 1e-9)]),
+        ],
+    );
+    let plan = Panel::new(
+        "plan view",
+        "x (m)",
+        "z (m)",
+        vec![Series::line(
+            "outline",
+            vec![(0.0, 0.0), (1.0, 0.0), (1.0, 2.0), (0.0, 0.0)],
+        )],
+    );
+    let rows = [Row {
+        height: 480,
+        cells: vec![
+            Cell::new(log, Axes::LogLog).with(Options {
+                x_ticks: vec![0.15, 0.1, 0.075],
+                ..Options::default()
+            }),
+            Cell::new(plan, Axes::Equal).with(Options {
+                legend: LegendAt::Outside,
+                flip_y: true,
+                ..Options::default()
+            }),
+        ],
+    }];
+    write_layout(&dir.join("layout"), &rows, 1280).unwrap();
+    let png = std::fs::read(dir.join("layout.png")).unwrap();
+    assert!(png.len() > 1000);
+    assert!(std::fs::read_to_string(dir.join("layout.svg"))
+        .unwrap()
+        .contains("0.075"));
 }
