@@ -150,13 +150,16 @@ fn every_command_in_the_docs_parses() {
         let text = std::fs::read_to_string(&f).unwrap();
         for cmd in commands(&text) {
             // Usage patterns (`NAME|PATH.toml [--out DIR]`) are not commands.
-            let pattern = ["[-", "...", "|", "NAME", " N ", " DIR"];
+            let pattern = ["[-", "...", "|", "NAME", " N ", " DIR", " SCENE "];
             if pattern.iter().any(|p| cmd.contains(p)) || cmd.ends_with(" N") {
                 continue;
             }
             let args = std::iter::once("sphpms".to_string()).chain(shell_words(&cmd));
             if let Err(e) = Cli::try_parse_from(args) {
-                panic!("{}: `{cmd}` does not parse: {e}", f.display());
+                // `--help` parses: clap answers it with the help text.
+                if e.kind() != clap::error::ErrorKind::DisplayHelp {
+                    panic!("{}: `{cmd}` does not parse: {e}", f.display());
+                }
             }
             checked += 1;
         }
