@@ -86,10 +86,82 @@ pub fn write(
         save("ensemble.csv", &ensemble_table(&metrics, runs))?;
         footprints(sweep, runs, dir)?;
     }
+    body_force(sweep, runs, dir)?;
     for m in &metrics {
         figures(sweep, runs, m, dir)?;
     }
     Ok(())
+}
+
+/// For a sweep of a scene with a body: `body_force.png`, the medium's force on the first body
+/// along x and along y against time, one line per run (an ensemble's members, a resolution
+/// series' spacings).
+fn body_force(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<(), String> {
+    let (mut fx, mut fy) = (Vec::new(), Vec::new());
+    for (values, run) in sweep.cases.iter().zip(runs) {
+        let Some(r) = run else { continue };
+        let Some(x_col) = r
+            .columns
+            .iter()
+            .find(|c| c.ends_with("_force_x_N") || c.ends_with("_force_x_N_per_m"))
+        else {
+            continue;
+        };
+        let t = r.column("time_s").unwrap_or_default();
+        let label = sweep
+            .keys
+            .iter()
+            .zip(values)
+            .map(|(k, v)| format!("{} = {v}", k.rsplit('.').next().unwrap_or(k)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let unit = if x_col.ends_with("_per_m") { "kN/m" } else { "kN" };
+        for (col, out) in [(x_col.clone(), &mut fx), (x_col.replace("_x_", "_y_"), &mut fy)] {
+            let v = r.column(&col).unwrap_or_default();
+            out.push((
+                Series::line(
+                    &label,
+                    t.iter().zip(&v).map(|(&t, &f)| (t, f / 1e3)).collect(),
+                ),
+                unit,
+            ));
+        }
+    }
+    if fx.is_empty() {
+        return Ok(());
+    }
+    let unit = fx[0].1;
+    let cell = |title: &str, axis: &str, lines: Vec<(Series, &str)>, legend| {
+        Cell::new(
+            Panel::new(
+                &format!("{}: {title}", sweep.scenario),
+                "time (s)",
+                &format!("{axis} ({unit})"),
+                lines.into_iter().map(|l| l.0).collect(),
+            ),
+            Axes::Linear,
+        )
+        .with(Options {
+            legend,
+            ..Options::default()
+        })
+    };
+    write_layout(
+        &dir.join("body_force"),
+        &[Row {
+            height: 480,
+            cells: vec![
+                cell(
+                    "the medium's force on the body along x",
+                    "force along x",
+                    fx,
+                    LegendAt::Hidden,
+                ),
+                cell("and along y", "force along y", fy, LegendAt::Outside),
+            ],
+        }],
+        1500,
+    )
 }
 
 /// For an ensemble of a scene with a body: `footprints.png`, the plan view at the end of every
