@@ -87,6 +87,9 @@ pub fn write(
         footprints(sweep, runs, dir)?;
     }
     body_force(sweep, runs, dir)?;
+    if sweep.keys == ["numerics.spacing"] {
+        save("convergence.csv", &convergence_table(sweep, &metrics, runs))?;
+    }
     for m in &metrics {
         figures(sweep, runs, m, dir)?;
     }
@@ -115,8 +118,15 @@ fn body_force(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<()
             .map(|(k, v)| format!("{} = {v}", k.rsplit('.').next().unwrap_or(k)))
             .collect::<Vec<_>>()
             .join(", ");
-        let unit = if x_col.ends_with("_per_m") { "kN/m" } else { "kN" };
-        for (col, out) in [(x_col.clone(), &mut fx), (x_col.replace("_x_", "_y_"), &mut fy)] {
+        let unit = if x_col.ends_with("_per_m") {
+            "kN/m"
+        } else {
+            "kN"
+        };
+        for (col, out) in [
+            (x_col.clone(), &mut fx),
+            (x_col.replace("_x_", "_y_"), &mut fy),
+        ] {
             let v = r.column(&col).unwrap_or_default();
             out.push((
                 Series::line(
@@ -246,6 +256,30 @@ fn footprints(sweep: &Sweep, runs: &[Option<SavedRun>], dir: &Path) -> Result<()
 /// The spread of each metric over an ensemble's finished members: their count, mean, sample
 /// standard deviation, smallest and largest (NaN members left out), and for a toppling
 /// direction (`*_topple`) how many toppled each way.
+/// For a sweep over `numerics.spacing` alone: per metric, its value at each spacing (coarse to
+/// fine) and Roache's GCI of the finest from the three finest (`report::gci`), or why there is
+/// none (fewer than three, not monotone, an order outside the asymptotic range).
+fn convergence_table(sweep: &Sweep, metrics: &[String], runs: &[Option<SavedRun>]) -> String {
+    let mut text =
+        String::from("metric,values_coarse_to_fine,observed_order,extrapolated,gci_fine,note\n");
+    for m in metrics {
+        let mut pts: Vec<(f64, f64)> = sweep
+            .cases
+            .iter()
+            .zip(runs)
+            .filter_map(|(case, r)| Some((case[0].parse::<f64>().ok()?, r.as_ref()?.metric(m))))
+            .collect();
+        pts.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let values: Vec<String> = pts.iter().map(|(h, v)| format!("{h}:{v:e}")).collect();
+        let row = match crate::report::gci::estimate(&pts) {
+            Ok(g) => format!("{:.3},{:e},{:e},", g.order, g.extrapolated, g.gci_fine),
+            Err(why) => format!(",,,{}", why.replace(',', ";")),
+        };
+        text += &format!("{},{},{row}\n", field(m), values.join(" "));
+    }
+    text
+}
+
 fn ensemble_table(metrics: &[String], runs: &[Option<SavedRun>]) -> String {
     let mut text = String::from("metric,members,mean,std,min,max,forwards,backwards,upright\n");
     for m in metrics {

@@ -205,3 +205,48 @@ fn bad_grids_and_case_files_are_input_errors_and_run_nothing() {
         assert!(!dir.join("runs").exists(), "{args:?} ran something");
     }
 }
+
+#[test]
+fn a_sweep_over_the_spacing_tabulates_each_metrics_convergence() {
+    let dir = temp_dir("sweep-spacing");
+    let d = dir.display().to_string();
+    let out = sphpms(&[
+        "sweep",
+        "dam-break",
+        "--grid",
+        "numerics.spacing=0.011430,0.008573,0.005715",
+        "--set",
+        "domain.min=[-0.06,-0.06]",
+        "--set",
+        "domain.max=[0.53,0.7]",
+        "--set",
+        "numerics.end_time=0.05",
+        "--set",
+        "numerics.snapshot_interval=0",
+        "--metrics=particles_medium,energy_change",
+        "--out",
+        &d,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table =
+        std::fs::read_to_string(dir.join("sweeps/dam-break-numerics_spacing/convergence.csv"))
+            .unwrap();
+    let rows: Vec<&str> = table.lines().collect();
+    assert_eq!(
+        rows[0],
+        "metric,values_coarse_to_fine,observed_order,extrapolated,gci_fine,note"
+    );
+    assert_eq!(rows.len(), 3, "{table}");
+    // Every row gives its three values coarse to fine, and either an estimate or why not.
+    for r in &rows[1..] {
+        let f: Vec<&str> = r.split(',').collect();
+        assert_eq!(f.len(), 6, "{r}");
+        assert_eq!(f[1].split(' ').count(), 3, "{r}");
+        assert!(f[1].starts_with("0.01143:"), "{r}");
+        assert!(!f[2].is_empty() || !f[5].is_empty(), "{r}");
+    }
+}
