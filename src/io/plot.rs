@@ -712,7 +712,7 @@ where
                     ),
                     None => s.label.clone(),
                 };
-                let few = pts.len() <= MARKED_LINE_POINTS;
+                let few = pts.len() <= MARKED_LINE_POINTS && !s.label.is_empty();
                 if few {
                     chart
                         .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
