@@ -84,9 +84,14 @@ pub fn render(
             }
             let _ = writeln!(
                 table,
-                "| {scenario} | {} | {} | {t_contact:.2} | {:.2} | {t_final:+.1} | {toppled} | {:.2}, {:.2}, {:.2} | {} |",
+                "| {scenario} | {} | {} | {} | {:.2} | {t_final:+.1} | {toppled} | {:.2}, {:.2}, {:.2} | {} |",
                 c.phi,
                 c.young / 1e6,
+                if t_contact == 0.0 {
+                    "from the start".to_string()
+                } else {
+                    format!("{t_contact:.2}")
+                },
                 t45[j][i],
                 last("dx_m"),
                 last("dy_m"),
