@@ -147,24 +147,22 @@ pub struct VariantLine {
     pub status: String,
 }
 
-/// The body's dy(t) under each variant: every variant on the left; on the right the variants
-/// whose largest |dy| is within three times the median one, so that one that sinks fast does
-/// not flatten the others; the legend beside them, and a variant with no rows named.
+/// The body's dy(t) under each variant: every variant on the left; on the right those whose
+/// largest |dy| is under a tenth of the largest, on their own scale, so that the variants that
+/// do not sink can be told apart; the legend beside them, a variant with no rows named in it.
 pub fn variants_figure(stem: &Path, title: &str, lines: &[VariantLine]) -> Result<(), String> {
     use crate::io::plot::{palette, write_layout, Axes, Cell, LegendAt, Options, Row};
     let reach = |l: &VariantLine| l.dy.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-    let mut reaches: Vec<f64> = lines
-        .iter()
-        .filter(|l| !l.dy.is_empty())
-        .map(reach)
-        .collect();
-    reaches.sort_by(|a, b| a.total_cmp(b));
-    let median = reaches.get(reaches.len() / 2).copied().unwrap_or(0.0);
-    let (mut all, mut near, mut off, mut missing) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let largest = lines.iter().map(reach).fold(0.0, f64::max);
+    let (mut all, mut near, mut off) = (Vec::new(), Vec::new(), Vec::new());
     for (k, l) in lines.iter().enumerate() {
         if l.dy.is_empty() {
-            missing.push(format!("{} ({})", l.variant, l.status));
+            // In the legend only.
+            let why = l.status.split(':').next().unwrap_or("no rows");
+            near.push(
+                Series::line(&format!("{} ({why}: not drawn)", l.variant), Vec::new())
+                    .colored(palette(k)),
+            );
             continue;
         }
         let stopped = if l.status.starts_with("completed") {
@@ -177,7 +175,7 @@ pub fn variants_figure(stem: &Path, title: &str, lines: &[VariantLine]) -> Resul
             l.dy.iter().map(|&(t, y)| (t, y * 1e3)).collect(),
         )
         .colored(palette(k));
-        if reach(l) <= 3.0 * median {
+        if reach(l) <= 0.1 * largest {
             near.push(line.clone());
         } else {
             // In the legend, off the zoomed scale.
@@ -193,14 +191,8 @@ pub fn variants_figure(stem: &Path, title: &str, lines: &[VariantLine]) -> Resul
             ..line
         });
     }
-    let mut zoom_title = "the variants within 3 × the median |dy|".to_string();
-    if !off.is_empty() {
-        zoom_title = format!("without {}", off.join(", "));
-    }
-    let mut left_title = format!("{title}: every variant");
-    if !missing.is_empty() {
-        left_title = format!("{left_title} (no rows: {})", missing.join("; "));
-    }
+    let zoom_title = "the variants under a tenth of the largest |dy|".to_string();
+    let left_title = format!("{title}: every variant");
     let rows = [Row {
         height: 520,
         cells: vec![
