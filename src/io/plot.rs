@@ -470,39 +470,42 @@ where
     Ok(())
 }
 
-/// The positions (log10) to label on a log axis over `(a, b)` (log10): the decades, with 2 and
-/// 5 times them when the range spans under two decades, and the values asked for.
+/// The positions (log10) to label on a log axis over `(a, b)` (log10): the values asked for
+/// (the spacings of a study), then the decades (with 2 and 5 times them under two decades, and
+/// every integer or half-integer multiple where that still leaves fewer than two labels), each
+/// standard value
+/// left out where it would crowd a label already kept.
 fn log_ticks((a, b): (f64, f64), extra: &[f64]) -> Vec<f64> {
-    let mut t = Vec::new();
     let span = b - a;
-    for k in (a.floor() as i32)..=(b.ceil() as i32) {
-        let mut m = vec![1.0];
-        if span < 2.0 {
-            m.extend([2.0, 5.0]);
-        }
-        for f in m {
-            let v = (f * 10f64.powi(k)).log10();
-            if v >= a && v <= b {
-                t.push(v);
-            }
+    let inside = |v: &f64| *v >= a && *v <= b;
+    let standard = |mantissas: &[f64]| -> Vec<f64> {
+        ((a.floor() as i32)..=(b.ceil() as i32))
+            .flat_map(|k| mantissas.iter().map(move |m| (m * 10f64.powi(k)).log10()))
+            .filter(inside)
+            .collect()
+    };
+    let mut candidates = standard(if span < 2.0 { &[1.0, 2.0, 5.0] } else { &[1.0] });
+    if candidates.len() < 2 {
+        candidates = standard(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    }
+    if candidates.len() < 2 {
+        let halves: Vec<f64> = (2..20).map(|k| k as f64 / 2.0).collect();
+        candidates = standard(&halves);
+    }
+    let mut kept: Vec<f64> = extra
+        .iter()
+        .filter(|x| **x > 0.0)
+        .map(|x| x.log10())
+        .filter(inside)
+        .collect();
+    for v in candidates {
+        if kept.iter().all(|k| (v - k).abs() > span / 10.0) {
+            kept.push(v);
         }
     }
-    t.extend(
-        extra
-            .iter()
-            .filter(|x| **x > 0.0)
-            .map(|x| x.log10())
-            .filter(|v| *v >= a && *v <= b),
-    );
-    t.sort_by(|p, q| p.total_cmp(q));
-    // Labels closer than a twentieth of the axis would overlap: keep the first.
-    let mut out: Vec<f64> = Vec::new();
-    for v in t {
-        if out.last().is_none_or(|l| v - l > span / 20.0) {
-            out.push(v);
-        }
-    }
-    out
+    kept.sort_by(|p, q| p.total_cmp(q));
+    kept.dedup_by(|p, q| (*p - *q).abs() < 1e-12);
+    kept
 }
 
 /// A legend entry: its label, colour and how its series is drawn.
@@ -949,7 +952,16 @@ where
         let font = ("sans-serif", 13).into_font().color(&BLACK);
         for (t, v) in [(0.0, lo), (0.5, 0.5 * (lo + hi)), (1.0, hi)] {
             let y = bottom - ((bottom - top) as f64 * t) as i32;
-            bar.draw(&Text::new(cell_label(v), (40, y - 7), font.clone()))
+            let label = cell_label(v);
+            let label = if label.contains('.') && !label.contains('e') {
+                label
+                    .trim_end_matches('0')
+                    .trim_end_matches('.')
+                    .to_string()
+            } else {
+                label
+            };
+            bar.draw(&Text::new(label, (40, y - 7), font.clone()))
                 .map_err(|e| e.to_string())?;
         }
         bar.draw(&Text::new(
