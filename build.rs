@@ -3,7 +3,7 @@
 //! from other code are recognised. Left out: the report, sweep and bench code and the command
 //! line (`src/report/`, `src/sweep/`, `src/bench/`, `src/compare.rs`, `src/main.rs`,
 //! `src/cli.rs`, `src/commands.rs`), which render and drive runs but do not change them; and the plotting
-//! library `src/io/plot.rs`, so that restyling a figure does not invalidate saved runs (a
+//! library (`src/io/plot.rs`, `src/io/plot/`), so that restyling a figure does not invalidate saved runs (a
 //! saved run keeps the figures its observers drew);
 //! and the comment lines of the sources (`//`, `///`, `//!`), so that documenting the code
 //! does not either.
@@ -31,12 +31,12 @@ fn main() {
         s.starts_with("src/report/")
             || s.starts_with("src/sweep/")
             || s.starts_with("src/bench/")
+            || s.starts_with("src/io/plot")
             || [
                 "src/compare.rs",
                 "src/main.rs",
                 "src/cli.rs",
                 "src/commands.rs",
-                "src/io/plot.rs",
             ]
             .contains(&s.as_str())
     };

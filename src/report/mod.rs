@@ -9,6 +9,7 @@ pub mod queue;
 pub mod render;
 pub mod results;
 pub mod runs;
+pub mod seed_figures;
 pub mod snapshots;
 
 use runs::{RunSpec, SavedRun};
