@@ -55,7 +55,7 @@ pub fn render(
             };
             let t_contact = r.metric("body_contact_time");
             let t_final = r.metric("body_final_tilt_signed");
-            let topple = crate::observe::body::toppling(last("axis_x"));
+            let topple = r.metric("body_topple");
             let toppled = direction(topple);
             let (i, j) = (
                 phis.iter().position(|&p| p == c.phi).unwrap_or(0),
@@ -64,14 +64,7 @@ pub fn render(
             contact[j][i] = t_contact;
             t45[j][i] = r.metric("body_time_to_45deg");
             tilt[j][i] = t_final;
-            tilt_text[j][i] = format!(
-                "{t_final:+.1}° {}",
-                match topple {
-                    t if t > 0.5 => "fwd",
-                    t if t < -0.5 => "back",
-                    _ => "upright",
-                }
-            );
+            tilt_text[j][i] = format!("{t_final:+.1}° {}", direction_short(topple));
             if tray.is_none() {
                 tray = tray_outline(&r.summary.parameters);
             }
@@ -245,6 +238,16 @@ pub fn render(
         },
     ));
     Ok(items)
+}
+
+/// [`direction`] in a word, for a heat map's cell.
+pub fn direction_short(topple: f64) -> &'static str {
+    match topple {
+        t if t > 0.5 => "fwd",
+        t if t < -0.5 => "back",
+        0.0 => "upright",
+        _ => "-",
+    }
 }
 
 /// The inner outline of a scene's first tank (`walls[0]`), seen from above, as a closed line.
