@@ -9,8 +9,10 @@
 //! medium's pressure (water) or stress (soil) extrapolated from its medium neighbours `f` as an
 //! Adami wall (Adami, Hu, Adams 2012, J. Comput. Phys. 231, 7057-7075, eqs. 22-23):
 //! `p_b = (Σ_f p_f W_bf + g·Σ_f ρ_f (x_b - x_f) W_bf) / Σ_f W_bf`, density from the water's
-//! equation of state at `p_b`; for soil `σ_b = (Σ_f σ_f W_bf - I g·Σ_f ρ_f (x_b - x_f) W_bf)
-//! / Σ_f W_bf` at the soil's reference density. Adami's moving wall adds its acceleration,
+//! equation of state at `p_b`; for soil the stress of a linear fit of its neighbours' stress
+//! evaluated at `x_b` (`soil::interface_stress_mls`, which falls back to Adami's tensor form
+//! `σ_b = (Σ_f σ_f W_bf - I g·Σ_f ρ_f (x_b - x_f) W_bf) / Σ_f W_bf` along directions the
+//! neighbours do not span), at the soil's reference density. Adami's moving wall adds its acceleration,
 //! `g - a_b`; a body's acceleration is known only from the last step, and that lagged term feeds
 //! the body's motion back into the pressure that drives it, an explicit added-mass coupling that
 //! is unstable for a body lighter than the medium it moves (Causin, Gerbeau, Nobile 2005, Comput.
@@ -35,6 +37,7 @@ use crate::particles::{Kind, Particles};
 use crate::physics::eos::Tait;
 use crate::physics::fluid_rates::{water_acceleration_over, MomentumIn, WaterPass};
 use crate::physics::gradient_correction_bonet_lok1999::CorrectedPairs;
+use crate::physics::soil::interface_stress_mls::LinearStressFit;
 use crate::physics::soil::rates::{soil_acceleration_over, SoilView};
 use crate::physics::walls_adami2012::WallSums;
 use crate::rigid::variants::Coupling;
@@ -178,18 +181,14 @@ impl BodyCoupling {
         let slots = &self.slots;
         par_map(&mut self.state, |k| {
             let i = slots[k] as usize;
-            let mut s = WallSums::default();
-            lists.for_each_neighbor(i, pos, |j, xij, r| {
-                if kind[j] == Kind::Medium {
-                    let w = kernel.w(r);
-                    s.add(w, pr[j], rho[j], &xij, &vel[j]);
-                    if let Medium::Soil(_) = medium {
-                        s.add_stress(w, &stress[j]);
-                    }
-                }
-            });
             match medium {
                 Medium::Water(w) => {
+                    let mut s = WallSums::default();
+                    lists.for_each_neighbor(i, pos, |j, xij, r| {
+                        if kind[j] == Kind::Medium {
+                            s.add(kernel.w(r), pr[j], rho[j], &xij, &vel[j]);
+                        }
+                    });
                     let pressure = s.pressure(&gravity);
                     InterfaceState {
                         pressure,
@@ -198,7 +197,13 @@ impl BodyCoupling {
                     }
                 }
                 Medium::Soil(m) => {
-                    let stress = s.stress(&gravity);
+                    let mut fit = LinearStressFit::default();
+                    lists.for_each_neighbor(i, pos, |j, xij, r| {
+                        if kind[j] == Kind::Medium {
+                            fit.add(kernel.w(r), rho[j], &xij, &stress[j]);
+                        }
+                    });
+                    let stress = fit.stress(&gravity, kernel.h);
                     InterfaceState {
                         pressure: -stress.trace() / 3.0,
                         rho: m.rho0,

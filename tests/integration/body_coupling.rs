@@ -1,6 +1,11 @@
 //! The medium's force on a body (the interface coupling, `rigid::variants::Coupling`): a box
 //! held at rest in a medium at rest feels the weight of the medium it displaces, `ρ_m g V`,
 //! whatever its own density (Archimedes); the seed's coupling does not.
+use approx::assert_relative_eq;
+use sphpms::kernels::{Kernel, KernelKind};
+use sphpms::math::{Mat3, Vec3};
+use sphpms::physics::soil::interface_stress_mls::LinearStressFit;
+use sphpms::physics::walls_adami2012::WallSums;
 use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
@@ -283,4 +288,162 @@ fn the_floating_observer_predicts_archimedes_level_and_draft() {
         "water on the box: {on_top} kg"
     );
     assert_eq!(metric("medium_left_out"), 400.0);
+}
+
+/// Soil neighbours on a cubic lattice of spacing `dx` inside the kernel support of a point at
+/// the origin, where `keep(x)`; their kernel weights and the stress `sigma(x)` at each.
+fn fit_of(
+    dx: f64,
+    h: f64,
+    keep: impl Fn(&Vec3) -> bool,
+    sigma: impl Fn(&Vec3) -> Mat3,
+) -> (LinearStressFit, WallSums) {
+    let kernel = Kernel::new(KernelKind::CubicSpline, h, 3);
+    let (mut fit, mut adami) = (LinearStressFit::default(), WallSums::default());
+    let n = (2.0 * h / dx).ceil() as i32;
+    for i in -n..=n {
+        for j in -n..=n {
+            for k in -n..=n {
+                let x = Vec3::new(i as f64, j as f64, k as f64) * dx;
+                let r = x.norm();
+                if r >= 2.0 * h || !keep(&x) {
+                    continue;
+                }
+                let (w, xbf) = (kernel.w(r), -x);
+                fit.add(w, 1800.0, &xbf, &sigma(&x));
+                adami.add(w, 0.0, 1800.0, &xbf, &Vec3::zeros());
+                adami.add_stress(w, &sigma(&x));
+            }
+        }
+    }
+    (fit, adami)
+}
+
+/// Geostatic stress with lateral coefficient `k0`: the surface at y = 0.2 m.
+fn geostatic(k0: f64) -> impl Fn(&Vec3) -> Mat3 {
+    move |x: &Vec3| {
+        let syy = -1800.0 * 9.81 * (0.2 - x.y);
+        Mat3::from_diagonal(&Vec3::new(k0 * syy, syy, k0 * syy))
+    }
+}
+
+#[test]
+fn the_soil_stress_fit_is_linear_up_to_its_regularisation_and_adami_along_one_row() {
+    let g = Vec3::new(0.0, -9.81, 0.0);
+    let dx = 0.01;
+    // A stress varying linearly along every axis with every component (shear included).
+    let a0 = Mat3::new(-3e3, 200.0, -50.0, 200.0, -4e3, 80.0, -50.0, 80.0, -3.5e3);
+    let b = [
+        Mat3::new(1e4, -3e3, 1e3, -3e3, 2e4, 5e2, 1e3, 5e2, 1.5e4),
+        Mat3::new(8e3, 2e3, -1e3, 2e3, 1.7e4, 3e3, -1e3, 3e3, 9e3),
+        Mat3::new(-2e3, 1e3, 4e3, 1e3, 5e3, -1e3, 4e3, -1e3, 3e3),
+    ];
+    // Adami's gradient: ρ̄ (-g) on the normal components, none on the shear ones.
+    let b0 = |a: usize| Mat3::identity() * (-1800.0 * g[a]);
+    // Geostatic soil with lateral coefficients 0.3-1 (Adami's form is exact at 1 only), and
+    // the general field; each with its gradient along x, y, z.
+    let geo = |k0: f64| {
+        let unit = Mat3::from_diagonal(&Vec3::new(k0, 1.0, k0)) * (1800.0 * 9.81);
+        (unit * -0.2, [Mat3::zeros(), unit, Mat3::zeros()])
+    };
+    let mut fields = vec![(a0, b)];
+    fields.extend([0.3, 0.5, 0.7, 1.0].map(geo));
+    // A point under a face, at an edge and at a corner of a box, the soil outside it.
+    let sides: [&dyn Fn(&Vec3) -> bool; 3] = [
+        &|x: &Vec3| x.y > 0.5 * dx,
+        &|x: &Vec3| x.y > 0.5 * dx || x.x > 0.5 * dx,
+        &|x: &Vec3| x.y > 0.5 * dx || x.x > 0.5 * dx || x.z > 0.5 * dx,
+    ];
+    for hf in [1.2, 1.5] {
+        let h = hf * dx;
+        let kernel = Kernel::new(KernelKind::CubicSpline, h, 3);
+        for ((k, keep), (a0, b)) in sides
+            .iter()
+            .enumerate()
+            .flat_map(|s| fields.iter().map(move |f| (s, f)))
+        {
+            let linear = |x: &Vec3| a0 + b[0] * x.x + b[1] * x.y + b[2] * x.z;
+            let bias: f64 = (0..3)
+                .map(|a| (b[a] - b0(a)).norm_squared())
+                .sum::<f64>()
+                .sqrt();
+            let (fit, adami) = fit_of(dx, h, keep, linear);
+            // The weighted mean and spread of the neighbours, as the fit sees them.
+            let (mut w, mut d, mut dd) = (0.0, Vec3::zeros(), Mat3::zeros());
+            let n = (2.0 * h / dx).ceil() as i32;
+            for x in
+                (-n..=n).flat_map(|i| (-n..=n).flat_map(move |j| (-n..=n).map(move |k| (i, j, k))))
+            {
+                let x = Vec3::new(x.0 as f64, x.1 as f64, x.2 as f64) * dx;
+                if x.norm() < 2.0 * h && keep(&x) {
+                    let wk = kernel.w(x.norm());
+                    (w, d, dd) = (w + wk, d + x * wk, dd + x * x.transpose() * wk);
+                }
+            }
+            let (d, dd) = (d / w, dd / w);
+            let spread = (dd - d * d.transpose()).symmetric_eigenvalues().min();
+            let eps = 0.01 * h * h;
+            let exact = linear(&Vec3::zeros());
+            let err = (fit.stress(&g, h) - exact).norm();
+            let bound = eps / (spread + eps) * d.norm() * bias;
+            let adami_err = (adami.stress(&g) - exact).norm();
+            println!("h {hf} side {k}: fit {err:.3e} (bound {bound:.3e}), Adami {adami_err:.3e}, spread/h2 {:.4}", spread / (h * h));
+            // The fit is the field, up to the regularisation's pull towards Adami's gradient.
+            assert!(
+                err <= bound * (1.0 + 1e-9) + 1e-9,
+                "h {hf} side {k}: {err} > {bound}"
+            );
+            // So it is never further from the field than Adami's form, and nearer wherever
+            // the field's gradient is not Adami's.
+            assert!(
+                err <= adami_err + 1e-9,
+                "h {hf} side {k}: {err} vs Adami {adami_err}"
+            );
+            if bias * d.norm() > 1.0 {
+                assert!(
+                    err < 0.95 * adami_err,
+                    "h {hf} side {k}: {err} vs Adami {adami_err}"
+                );
+            }
+        }
+    }
+    // One row of soil two spacings above (a body particle two rows inside a box's top): no
+    // spread along y, so the fit keeps Adami's gradient there, and the field is constant along
+    // the row: the two agree.
+    let sigma = geostatic(0.5);
+    let (fit, adami) = fit_of(dx, 1.5 * dx, |x| (x.y - 2.0 * dx).abs() < 1e-9, &sigma);
+    assert_relative_eq!(
+        fit.stress(&g, 1.5 * dx),
+        adami.stress(&g),
+        max_relative = 1e-9
+    );
+}
+
+/// `floating-box` with its box a quarter spacing off the water's lattice along x and y (or
+/// less than half a spacing along either) is put back onto the lattice: the scene is the same,
+/// particle for particle, so the run and its draft are the lattice's (docs/cases.md:
+/// −0.4 % from the water's volume).
+#[test]
+fn a_floating_box_off_the_lattice_floats_as_the_one_on_it() {
+    let path = crate::common::scenario_path("floating-box");
+    let build = |centre: &str| {
+        let loaded = scenario::load(&path, &[format!("bodies.0.center={centre}")]).unwrap();
+        Scene::build(&loaded.scenario).unwrap().particles
+    };
+    let on = build("[0.2,0.105]");
+    for off in ["[0.2025,0.1075]", "[0.1976,0.1026]", "[0.2049,0.105]"] {
+        let p = build(off);
+        assert_eq!(p.len(), on.len(), "{off}");
+        let moved = p
+            .pos
+            .iter()
+            .zip(&on.pos)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        assert!(
+            moved < 1e-12,
+            "{off}: a particle {moved} m from its place on the lattice"
+        );
+        assert_eq!(p.kind, on.kind, "{off}");
+    }
 }
