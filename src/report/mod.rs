@@ -3,6 +3,7 @@
 pub mod claim;
 pub mod gci;
 pub mod impact;
+pub mod landing;
 pub mod page;
 pub mod plan;
 pub mod queue;
@@ -49,6 +50,7 @@ pub fn all_specs(paper: bool, studies: bool) -> Vec<RunSpec> {
     v.extend(plan::impacts(paper));
     if studies {
         v.extend(plan::impact_study(paper).into_iter().map(|c| c.spec));
+        v.extend(landing::specs(paper));
     }
     v
 }
@@ -173,6 +175,11 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
             "Impact study".to_string(),
             impact::render(&figures, &plan::impact_study(opts.paper), &runs)?,
         ));
+        // Left out until one of its runs is there (`--render-only` of an older cache).
+        let landing = landing::render(&figures, &opts.out, &landing::plan(opts.paper), &runs)?;
+        if !landing.is_empty() {
+            sections.push(("Where the body ends up".to_string(), landing));
+        }
     }
     sections.push((
         "Performance".to_string(),
