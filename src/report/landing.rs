@@ -33,7 +33,11 @@ const DOMAIN: [&str; 2] = ["domain.min=[-0.5,-0.5,-4.0]", "domain.max=[8.9,4.0,6
 
 /// The metrics of the table: key, heading, scale to the unit shown.
 const METRICS: [(&str, &str, f64); 8] = [
-    ("body_final_tilt_signed", "final tilt (deg, + forwards)", 1.0),
+    (
+        "body_final_tilt_signed",
+        "final tilt (deg, + forwards)",
+        1.0,
+    ),
     ("body_time_to_45deg", "45° tilt at (s)", 1.0),
     ("body_contact_time", "contact (s)", 1.0),
     ("body_final_dx", "final dx (m)", 1.0),

@@ -108,16 +108,26 @@ fn every_report_figure_renders_from_a_tiny_run() {
         .collect();
     let landing_items =
         sphpms::report::landing::render(&figures, &root, &landings, &as_cases).unwrap();
-    assert_eq!(landing_items.len(), 3, "impact-x0 has no runs, impact-x1.2 three items");
+    assert_eq!(
+        landing_items.len(),
+        3,
+        "impact-x0 has no runs, impact-x1.2 three items"
+    );
     assert!(figures.join("landing_impact-x1_2.png").is_file());
-    for f in ["impact-x1.2-resolution/convergence.csv", "impact-x1.2-ensemble/ensemble.csv"] {
+    for f in [
+        "impact-x1.2-resolution/convergence.csv",
+        "impact-x1.2-ensemble/ensemble.csv",
+    ] {
         assert!(root.join("sweeps").join(f).is_file(), "{f}");
     }
     let table = match &landing_items[0].body {
         page::Body::Table(md) => md.clone(),
         _ => panic!("the first item is the table"),
     };
-    assert!(table.contains("ensemble of 8") && table.contains("Δd 0.075 m"), "{table}");
+    assert!(
+        table.contains("ensemble of 8") && table.contains("Δd 0.075 m"),
+        "{table}"
+    );
     let items = [
         render::fig2(&figures, &[impact.clone()]).unwrap(),
         render::fig3(&figures, &[impact]).unwrap(),
