@@ -66,23 +66,38 @@ fn held_force(text: &str, sets: &[String], rho_medium: f64, window: f64) -> f64 
 
 #[test]
 fn a_body_held_in_water_feels_archimedes_force_whatever_its_density() {
-    let mut first = None;
-    for ratio in [0.1, 0.5, 0.8, 2.0, 5.0] {
-        let sets = [format!("bodies.0.density={}", 1000.0 * ratio)];
-        let f = held_force(WATER_TANK, &sets, 1000.0, 0.1);
-        println!("body/water {ratio}: force / (rho_w g V) = {f:.5}");
-        assert!(
-            (f - 1.0).abs() < 0.01,
-            "body/water {ratio}: force {f} x Archimedes'"
-        );
-        // The body's own density enters only its rigid motion, which a held body has none of
-        // (and the round-off of the force's sum).
-        let f0 = *first.get_or_insert(f);
-        assert!(
-            (f - f0).abs() < 1e-9,
-            "body/water {ratio}: {f} against {f0}"
-        );
+    // The body's own density enters only its rigid motion, which a held body has none of: the
+    // five runs step in lockstep through the relaxed start's first 0.05 s with the same force
+    // at every step (to round-off); the first then runs on to Archimedes' force.
+    let ratios = [0.1, 0.5, 0.8, 2.0, 5.0];
+    let mut solvers: Vec<Solver> = ratios
+        .iter()
+        .map(|ratio| {
+            let sets = [format!("bodies.0.density={}", 1000.0 * ratio)];
+            let (sc, _) = scenario::load_str(WATER_TANK, "held-box", &sets).unwrap();
+            Solver::from_scene(Scene::build(&sc).unwrap(), &sc.numerics).unwrap()
+        })
+        .collect();
+    let mut steps = 0;
+    while solvers[0].clock.time < 0.05 {
+        for s in solvers.iter_mut() {
+            s.step(0.05 - s.clock.time).unwrap();
+        }
+        let f0 = solvers[0].scene.bodies.bodies[0].contact_force.y;
+        for (s, ratio) in solvers.iter().zip(ratios) {
+            let f = s.scene.bodies.bodies[0].contact_force.y;
+            assert!(
+                (f - f0).abs() <= 1e-9 * f0.abs(),
+                "body/water {ratio}, step {steps}: {f} against {f0} N"
+            );
+            assert_eq!(s.clock.time, solvers[0].clock.time, "body/water {ratio}");
+        }
+        steps += 1;
     }
+    assert!(steps > 50, "{steps} steps compared");
+    let f = held_force(WATER_TANK, &["bodies.0.density=100".into()], 1000.0, 0.1);
+    println!("force / (rho_w g V) = {f:.5}");
+    assert!((f - 1.0).abs() < 0.01, "force {f} x Archimedes'");
 }
 
 /// Geostatic sand (periodic across x and z, on a floor) 0.12 m deep, Δd 1 cm; a box of
