@@ -22,10 +22,7 @@ pub fn render(
     cases: &[super::plan::ImpactCase],
     runs: &[SavedRun],
 ) -> Result<Vec<Item>, String> {
-    let get = |spec: &super::runs::RunSpec| {
-        runs.iter()
-            .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
-    };
+    let get = |spec: &super::runs::RunSpec| super::runs::find(runs, spec);
     let mut items = Vec::new();
     let mut table = String::from("| case | φ (deg) | E (MPa) | contact (s) | 45° tilt at (s) | final tilt (deg, + forwards) | toppled | final centre dx, dy, dz (m) | status |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
     let mut reproduce = Vec::new();

@@ -99,11 +99,7 @@ fn runs_of(sweep: &Sweep, runs: &[SavedRun]) -> Vec<Option<SavedRun>> {
     sweep
         .specs()
         .iter()
-        .map(|s| {
-            runs.iter()
-                .find(|r| r.spec.scenario == s.scenario && r.spec.sets == s.sets)
-                .cloned()
-        })
+        .map(|s| super::runs::find(runs, s).cloned())
         .collect()
 }
 

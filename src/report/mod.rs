@@ -141,10 +141,7 @@ pub fn report(opts: &ReportOptions) -> Result<PathBuf, String> {
     )?;
     let pick = |list: &[RunSpec]| -> Vec<SavedRun> {
         list.iter()
-            .filter_map(|s| {
-                runs.iter()
-                    .find(|r| r.spec.scenario == s.scenario && r.spec.sets == s.sets)
-            })
+            .filter_map(|s| runs::find(&runs, s))
             .cloned()
             .collect()
     };

@@ -95,10 +95,7 @@ fn error_of(r: &SavedRun, metric: &str) -> f64 {
 
 /// Error against run time (and against Δd) for one study, with the observed orders.
 pub fn study(out: &Path, st: &Study, runs: &[SavedRun]) -> Result<Vec<Item>, String> {
-    let get = |spec: &super::runs::RunSpec| {
-        runs.iter()
-            .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
-    };
+    let get = |spec: &super::runs::RunSpec| super::runs::find(runs, spec);
     let mut csv = String::from("method,spacing_m,particles,wall_s,error,status\n");
     let mut table = String::from("| method | Δd (m) | particles | wall (s) | error | order in Δd | order in wall time |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     let (mut by_wall, mut by_dx) = (Vec::new(), Vec::new());
@@ -392,10 +389,7 @@ pub fn performance(
         if let Some((method, list)) = st.methods.first() {
             let pts: Vec<(f64, f64)> = list
                 .iter()
-                .filter_map(|(_, spec)| {
-                    runs.iter()
-                        .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
-                })
+                .filter_map(|(_, spec)| super::runs::find(runs, spec))
                 .map(|r| {
                     let t = &r.summary.timing;
                     (t.particles as f64, t.wall_s / t.steps.max(1) as f64)

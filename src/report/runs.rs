@@ -57,6 +57,12 @@ pub struct SavedRun {
     pub fresh: bool,
 }
 
+/// The run of `spec` among `runs` (the same scenario and overrides, whatever its tag).
+pub fn find<'a>(runs: &'a [SavedRun], spec: &RunSpec) -> Option<&'a SavedRun> {
+    runs.iter()
+        .find(|r| r.spec.scenario == spec.scenario && r.spec.sets == spec.sets)
+}
+
 impl SavedRun {
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.columns.iter().position(|c| c == name)?;
