@@ -1,7 +1,11 @@
 //! What every AVX2 pair pass (`fluid_rates_avx2`, `soil::rates_avx2`) computes of four listed
-//! neighbours at a time: their separations gathered from the packed records
-//! (`_mm256_i32gather_pd`), the support as a mask, and the cubic spline's `F = (dW/dr) / r`
-//! with both pieces selected by masks instead of branches.
+//! neighbours at a time: their records' fields side by side ([`Quad::fields`]: four loads of
+//! four consecutive fields, transposed), their separations, the support as a mask, and the
+//! cubic spline's `F = (dW/dr) / r` with both pieces selected by masks instead of branches.
+//!
+//! Why loads and a transpose rather than `_mm256_i32gather_pd`: a gather of four `f64` costs
+//! about what four scalar loads do, one per field, while one load brings four fields of a
+//! record and the transpose is eight shuffles (docs/performance.md).
 
 use crate::kernels::Kernel;
 use crate::math::{Real, Vec3};
@@ -11,8 +15,8 @@ use std::arch::x86_64::*;
 
 /// What both passes compute of four listed neighbours of particle `i`.
 pub(crate) struct Quad {
-    /// Offsets (in `f64`) of their records.
-    pub(crate) off: __m128i,
+    /// Their records (the padding lanes: particle `i`'s own).
+    rows: [*const f64; 4],
     /// `x_ij` (to the image of the lists' build).
     pub(crate) dx: __m256d,
     pub(crate) dy: __m256d,
@@ -59,34 +63,60 @@ impl Reach {
     }
 }
 
-/// The four list entries `e` (the first `n` real, the others padding), as a [`Quad`] over the
-/// records at `base` of `stride` `f64` each; `None` if none is inside the support.
+impl Quad {
+    /// Fields `first .. first + 4` of the four records, each as the four lanes.
+    ///
+    /// # Safety
+    /// `first + 4` must not exceed the records' stride.
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn fields(&self, first: usize) -> [__m256d; 4] {
+        unsafe { transposed(&self.rows, first) }
+    }
+}
+
+/// The four `f64` at `first` of each of the four `rows`, transposed: element `k` holds field
+/// `first + k` of the four rows.
 ///
 /// # Safety
-/// The entries index records of `base`, at offsets that fit an `i32`.
+/// Each row must hold four `f64` from `first` on.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn transposed(rows: &[*const f64; 4], first: usize) -> [__m256d; 4] {
+    let [r0, r1, r2, r3] = rows.map(|r| unsafe { _mm256_loadu_pd(r.add(first)) });
+    // (a0 b0 a2 b2), (a1 b1 a3 b3), then the 128-bit halves exchanged.
+    let (lo01, hi01) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+    let (lo23, hi23) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+    [
+        _mm256_permute2f128_pd::<0x20>(lo01, lo23),
+        _mm256_permute2f128_pd::<0x20>(hi01, hi23),
+        _mm256_permute2f128_pd::<0x31>(lo01, lo23),
+        _mm256_permute2f128_pd::<0x31>(hi01, hi23),
+    ]
+}
+
+/// The four list entries `e` (the first `n` real, the others padding), as a [`Quad`] over the
+/// records at `base` of `stride` `f64` each (at least four); `None` if none is inside the
+/// support.
+///
+/// # Safety
+/// The entries index records of `base`.
 #[inline]
 #[target_feature(enable = "avx2")]
 pub(crate) unsafe fn quad(
     c: &Reach,
     base: *const f64,
-    stride: i32,
+    stride: usize,
     e: &[u32; 4],
     n: usize,
 ) -> Option<Quad> {
-    let idx = _mm_set_epi32(
-        (e[3] & INDEX_MASK) as i32,
-        (e[2] & INDEX_MASK) as i32,
-        (e[1] & INDEX_MASK) as i32,
-        (e[0] & INDEX_MASK) as i32,
+    let rows = e.map(|e| unsafe { base.add((e & INDEX_MASK) as usize * stride) });
+    let [x, y, z, _] = unsafe { transposed(&rows, 0) };
+    let (mut dx, mut dy, mut dz) = (
+        _mm256_sub_pd(c.xi, x),
+        _mm256_sub_pd(c.yi, y),
+        _mm256_sub_pd(c.zi, z),
     );
-    let off = _mm_mullo_epi32(idx, _mm_set1_epi32(stride));
-    let (mut dx, mut dy, mut dz) = unsafe {
-        (
-            _mm256_sub_pd(c.xi, _mm256_i32gather_pd::<8>(base, off)),
-            _mm256_sub_pd(c.yi, _mm256_i32gather_pd::<8>(base.add(1), off)),
-            _mm256_sub_pd(c.zi, _mm256_i32gather_pd::<8>(base.add(2), off)),
-        )
-    };
     if let Some(sh) = c.shifts {
         let code = _mm_set_epi32(
             (e[3] >> SHIFT_BITS) as i32,
@@ -141,7 +171,7 @@ pub(crate) unsafe fn quad(
         _mm256_cmp_pd::<_CMP_LT_OQ>(s, _mm256_set1_pd(1.0)),
     );
     Some(Quad {
-        off,
+        rows,
         dx,
         dy,
         dz,

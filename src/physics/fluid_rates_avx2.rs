@@ -1,6 +1,6 @@
 //! The water passes ([`super::fluid_rates::water_continuity`] and
 //! [`super::fluid_rates::water_acceleration`]) four neighbours at a time with AVX2: the
-//! neighbours' fields are gathered from the packed records (`_mm256_i32gather_pd`), the support,
+//! neighbours' fields are loaded side by side from the packed records (`avx2_quad`), the support,
 //! the cubic spline's pieces, Monaghan's approaching pairs and the diffusion's pairs are masks
 //! instead of branches, and each particle's sums run in four lanes added at the end. The same
 //! equations as the scalar passes, summed in another order: equal to round-off (the test `simd`
@@ -12,7 +12,7 @@
 //! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
 //! take one vector instruction where the scalar passes take four (docs/performance.md).
 
-use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
+use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::math::{Real, Vec3};
 use crate::neighbors::VerletLists;
@@ -24,9 +24,8 @@ use std::arch::x86_64::*;
 ///
 /// # Safety
 /// The CPU must have AVX2 (`is_x86_feature_detected!("avx2")`), and `rec` must hold every index
-/// the lists name (the gathers read `rec` through a raw pointer, at offsets that fit an `i32`:
-/// `ContinuityIn` is 10 `f64` in a fixed order, `repr(C)`, and the lists index at most 2^27
-/// particles).
+/// the lists name (the loads read `rec` through a raw pointer: `ContinuityIn` is 10 `f64` in a
+/// fixed order, `repr(C)`).
 #[target_feature(enable = "avx2")]
 pub unsafe fn water_continuity(
     v: &WaterPass,
@@ -34,14 +33,14 @@ pub unsafe fn water_continuity(
     lists: &VerletLists,
     i: usize,
 ) -> Real {
-    const STRIDE: i32 = (std::mem::size_of::<ContinuityIn>() / 8) as i32;
+    const STRIDE: usize = std::mem::size_of::<ContinuityIn>() / 8;
+    const _: () = assert!(STRIDE == 10);
     let w = &v.water;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && ri.medium > 0.0;
     let fourtakas = w.diffusion == Diffusion::Fourtakas;
     let base = rec.as_ptr() as *const f64;
-    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
     let vi = splat3(&ri.vel);
     let rhoi = _mm256_set1_pd(ri.rho);
     let zero = _mm256_setzero_pd();
@@ -60,13 +59,16 @@ pub unsafe fn water_continuity(
         let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
             continue;
         };
-        let dot = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &[q.dx, q.dy, q.dz]);
-        let term = _mm256_mul_pd(_mm256_mul_pd(g(&q, 6), dot), q.f);
+        // Fields 3-5 the velocity, 6 the mass, 7 ρ, 8 the volume, 9 the medium flag.
+        let [vx, vy, vz, mass] = unsafe { q.fields(3) };
+        let dot = diff_dot(&vi, [vx, vy, vz], &[q.dx, q.dy, q.dz]);
+        let term = _mm256_mul_pd(_mm256_mul_pd(mass, dot), q.f);
         acc = _mm256_add_pd(acc, _mm256_and_pd(term, q.inside));
         if !diffusion {
             continue;
         }
-        let medium = _mm256_cmp_pd::<_CMP_GT_OQ>(g(&q, 9), zero);
+        let [_, rhoj, volume, medium] = unsafe { q.fields(6) };
+        let medium = _mm256_cmp_pd::<_CMP_GT_OQ>(medium, zero);
         let mask = _mm256_and_pd(
             _mm256_and_pd(q.inside, medium),
             _mm256_cmp_pd::<_CMP_GT_OQ>(q.r, zero),
@@ -85,9 +87,9 @@ pub unsafe fn water_continuity(
         };
         let psi = _mm256_mul_pd(
             _mm256_set1_pd(-2.0),
-            _mm256_sub_pd(_mm256_sub_pd(g(&q, 7), rhoi), hydro),
+            _mm256_sub_pd(_mm256_sub_pd(rhoj, rhoi), hydro),
         );
-        let dterm = _mm256_mul_pd(_mm256_mul_pd(psi, q.f), g(&q, 8));
+        let dterm = _mm256_mul_pd(_mm256_mul_pd(psi, q.f), volume);
         accd = _mm256_add_pd(accd, _mm256_and_pd(dterm, mask));
     }
     sum(acc) + w.delta * v.kernel.h * w.eos.c0 * sum(accd)
@@ -105,12 +107,12 @@ pub unsafe fn water_acceleration(
     lists: &VerletLists,
     i: usize,
 ) -> (Vec3, u32) {
-    const STRIDE: i32 = (std::mem::size_of::<MomentumIn>() / 8) as i32;
+    const STRIDE: usize = std::mem::size_of::<MomentumIn>() / 8;
+    const _: () = assert!(STRIDE == 11);
     let w = &v.water;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
-    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
     let vi = splat3(&ri.visc_vel);
     let (rhoi, pi_term, ci) = (
         _mm256_set1_pd(ri.rho),
@@ -133,14 +135,16 @@ pub unsafe fn water_acceleration(
             continue;
         };
         pairs += q.count;
-        let (rhoj, massj) = (g(&q, 6), g(&q, 7));
-        let mut coef = _mm256_add_pd(pi_term, g(&q, 8));
+        // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8 p/ρ², 9 the sound speed, 10 the wall flag.
+        let [vjx, vjy, vjz, rhoj] = unsafe { q.fields(3) };
+        let [massj, p_rho2, cj, wall] = unsafe { q.fields(7) };
+        let mut coef = _mm256_add_pd(pi_term, p_rho2);
         // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`), of the neighbours the
         // viscosity sees (not free-slip walls).
-        let vx = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &[q.dx, q.dy, q.dz]);
+        let vx = diff_dot(&vi, [vjx, vjy, vjz], &[q.dx, q.dy, q.dz]);
         let mut viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
         if !ghosts {
-            let wall = _mm256_cmp_pd::<_CMP_GT_OQ>(g(&q, 10), zero);
+            let wall = _mm256_cmp_pd::<_CMP_GT_OQ>(wall, zero);
             viscous = _mm256_andnot_pd(wall, viscous);
         }
         if _mm256_movemask_pd(viscous) != 0 {
@@ -148,7 +152,7 @@ pub unsafe fn water_acceleration(
                 _mm256_mul_pd(vh, vx),
                 _mm256_add_pd(_mm256_mul_pd(q.r, q.r), eps),
             );
-            let c_mean = _mm256_mul_pd(half, _mm256_add_pd(ci, g(&q, 9)));
+            let c_mean = _mm256_mul_pd(half, _mm256_add_pd(ci, cj));
             let rho_mean = _mm256_mul_pd(half, _mm256_add_pd(rhoi, rhoj));
             let pi = _mm256_div_pd(
                 _mm256_add_pd(

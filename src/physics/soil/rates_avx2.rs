@@ -1,5 +1,5 @@
 //! The fast soil passes of `rates_packed` four neighbours at a time with AVX2, as
-//! `fluid_rates_avx2` does for water: the neighbours' records gathered, the support and
+//! `fluid_rates_avx2` does for water: the neighbours' records loaded side by side, the support and
 //! Monaghan's approaching pairs as masks, each particle's sums in four lanes added at the end.
 //! The same equations summed in another order: equal to round-off (the test `simd` compares
 //! them particle by particle). `pair_passes::PairPasses` chooses them on a CPU with AVX2 and
@@ -8,7 +8,7 @@
 use super::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::VerletLists;
-use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
+use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Reach};
 use std::arch::x86_64::*;
 
 #[inline]
@@ -32,7 +32,7 @@ fn sub(a: __m256d, b: __m256d) -> __m256d {
 /// [`super::rates_packed::soil_continuity_packed`] of particle `i` over Verlet lists.
 ///
 /// # Safety
-/// The CPU must have AVX2, and `rec` must hold every index the lists name (the gathers read
+/// The CPU must have AVX2, and `rec` must hold every index the lists name (the loads read
 /// `rec` through a raw pointer: `SoilContinuityIn` is 11 `f64` in a fixed order, `repr(C)`).
 #[target_feature(enable = "avx2")]
 pub unsafe fn soil_continuity(
@@ -41,11 +41,11 @@ pub unsafe fn soil_continuity(
     lists: &VerletLists,
     i: usize,
 ) -> (Real, Mat3) {
-    const STRIDE: i32 = (std::mem::size_of::<SoilContinuityIn>() / 8) as i32;
+    const STRIDE: usize = std::mem::size_of::<SoilContinuityIn>() / 8;
+    const _: () = assert!(STRIDE == 11);
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
-    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
     let vi = splat3(&ri.vel);
     let zero = _mm256_setzero_pd();
     let mut drho = zero;
@@ -55,12 +55,16 @@ pub unsafe fn soil_continuity(
             continue;
         };
         let x = [q.dx, q.dy, q.dz];
-        let dot = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &x);
+        // Fields 3-5 the velocity, 6-8 the gradient's velocity, 9 the mass, 10 the volume.
+        let [vx, vy, vz, lx] = unsafe { q.fields(3) };
+        let [ly, lz, mass, volume] = unsafe { q.fields(7) };
+        let dot = diff_dot(&vi, [vx, vy, vz], &x);
         let f = _mm256_and_pd(q.f, q.inside);
-        drho = add(drho, mul(mul(g(&q, 9), f), dot));
-        let k = mul(g(&q, 10), f);
+        drho = add(drho, mul(mul(mass, f), dot));
+        let k = mul(volume, f);
+        let lv = [lx, ly, lz];
         for a in 0..3 {
-            let dv = mul(sub(g(&q, 6 + a), vi[a]), k);
+            let dv = mul(sub(lv[a], vi[a]), k);
             for b in 0..3 {
                 l[3 * a + b] = add(l[3 * a + b], mul(dv, x[b]));
             }
@@ -84,12 +88,12 @@ pub unsafe fn soil_acceleration(
     lists: &VerletLists,
     i: usize,
 ) -> (Vec3, u32) {
-    const STRIDE: i32 = (std::mem::size_of::<SoilMomentumIn>() / 8) as i32;
+    const STRIDE: usize = std::mem::size_of::<SoilMomentumIn>() / 8;
+    const _: () = assert!(STRIDE == 14);
     let s = &v.soil;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
-    let g = |q: &Quad, field: usize| unsafe { _mm256_i32gather_pd::<8>(base.add(field), q.off) };
     let vi = splat3(&ri.visc_vel);
     let si = ri.s.map(|e| _mm256_set1_pd(e));
     let rhoi = _mm256_set1_pd(ri.rho);
@@ -112,18 +116,23 @@ pub unsafe fn soil_acceleration(
         };
         pairs += q.count;
         let x = [q.dx, q.dy, q.dz];
-        let vx = diff_dot(&vi, [g(&q, 3), g(&q, 4), g(&q, 5)], &x);
+        // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8-13 σ/ρ².
+        let [vjx, vjy, vjz, rhoj] = unsafe { q.fields(3) };
+        let [mass, s0, s1, s2] = unsafe { q.fields(7) };
+        let [_, s3, s4, s5] = unsafe { q.fields(10) };
+        let sjs = [s0, s1, s2, s3, s4, s5];
+        let vx = diff_dot(&vi, [vjx, vjy, vjz], &x);
         // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`).
         let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
         let pi = if _mm256_movemask_pd(viscous) != 0 {
             let mu = _mm256_div_pd(mul(vh, vx), add(mul(q.r, q.r), eps));
-            let rho_mean = mul(half, add(rhoi, g(&q, 6)));
+            let rho_mean = mul(half, add(rhoi, rhoj));
             let pi = _mm256_div_pd(add(mul(alpha_c, mu), mul(mul(beta, mu), mu)), rho_mean);
             _mm256_and_pd(pi, viscous)
         } else {
             zero
         };
-        let sj = |k: usize| add(si[k], g(&q, 8 + k));
+        let sj = |k: usize| add(si[k], sjs[k]);
         let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
         let (xy, xz, yz) = (sj(3), sj(4), sj(5));
         let t = [
@@ -131,7 +140,7 @@ pub unsafe fn soil_acceleration(
             add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])),
             add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])),
         ];
-        let k = _mm256_and_pd(mul(g(&q, 7), q.f), q.inside);
+        let k = _mm256_and_pd(mul(mass, q.f), q.inside);
         for d in 0..3 {
             a[d] = add(a[d], mul(t[d], k));
         }
