@@ -117,7 +117,9 @@ pub(crate) unsafe fn quad(
         _mm256_sub_pd(c.yi, y),
         _mm256_sub_pd(c.zi, z),
     );
-    if let Some(sh) = c.shifts {
+    // Most entries are of no image: their shift (zero) is left out rather than gathered.
+    let wrapped = e.iter().any(|&e| e >> SHIFT_BITS != 0);
+    if let (Some(sh), true) = (c.shifts, wrapped) {
         let code = _mm_set_epi32(
             (e[3] >> SHIFT_BITS) as i32,
             (e[2] >> SHIFT_BITS) as i32,
@@ -186,6 +188,9 @@ pub(crate) unsafe fn quad(
 /// as not valid by [`quad`]).
 #[inline]
 pub(crate) fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
+    if let Ok(full) = <[u32; 4]>::try_from(chunk) {
+        return full;
+    }
     let mut e = [i as u32; 4];
     e[..chunk.len()].copy_from_slice(chunk);
     e
