@@ -56,7 +56,8 @@ pub enum Command {
     /// rounds, the fastest kept; a table and its checks against the performance targets, also
     /// written to OUT/bench.csv and OUT/bench.md.
     Bench {
-        /// Approximate particle counts of the scenes.
+        /// Approximate particle counts of the scenes (the 3D periodic boxes skip those under
+        /// 19 683, one wave of their shear flow).
         #[arg(long, value_delimiter = ',', default_values_t = [3_000usize, 20_000, 200_000, 1_000_000])]
         sizes: Vec<usize>,
         /// Timed steps per measurement, at every size (at least 10).

@@ -104,7 +104,8 @@ pub fn run(
 fn plan(sizes: &[usize], steps: u64, threads: usize) -> Vec<Planned> {
     let mut plan = Vec::new();
     for kind in SceneType::ALL {
-        for &n in sizes {
+        let sizes = super::sizes_of(kind, sizes);
+        for &n in &sizes {
             // The same timed steps at every size (at least 10, so that a water scene's include
             // a build of its Verlet lists, about every 7 steps in the bench's flows, and rows
             // of every size have the same share of builds).

@@ -1,7 +1,7 @@
 //! The `bench` command's checks against the performance targets: what they compute from a
 //! table's rows (synthetic rows here; no time is measured).
 
-use sphpms::bench::{checks, Row, SceneType};
+use sphpms::bench::{checks, sizes_of, Row, SceneType};
 
 fn row(kind: SceneType, threads: usize, particles: usize, speed: f64) -> Row {
     Row {
@@ -33,7 +33,7 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
         row(SceneType::Water, 2, 20_000, 4.0e6),
         row(SceneType::Water, 2, 200_000, 2.0e6),
         row(SceneType::Water, 1, 200_000, 1.0e6),
-        row(SceneType::Water, 1, 20_000, 0.9e6),
+        row(SceneType::Water, 1, 20_000, 0.96e6),
         row(SceneType::SoilBox, 2, 20_000, 0.70e6),
         row(SceneType::SoilBox, 2, 195_000, 0.80e6),
         row(SceneType::SoilBox, 1, 195_000, 0.50e6),
@@ -46,7 +46,7 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
     );
     assert!(line(&text, "water dam break, 200000 particles: ≥ 80 M").contains("| 100.0 M | yes |"));
     assert!(line(&text, "water dam break, 200000 particles: speed-up").contains("| 2.00 | yes |"));
-    // 0.80 / 0.50 = 1.60 < 1.8.
+    // 0.80 / 0.50 = 1.60 < 1.85.
     assert!(
         line(&text, "soil box (periodic), 195000 particles: speed-up")
             .contains("| 1.60 | **no** |")
@@ -55,18 +55,18 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
     assert!(line(&text, "soil box (periodic): cost").contains("| 14.3 % apart | yes |"));
     // The tank's 4.0 M against 2.0 M is shown, not checked.
     assert!(line(&text, "water dam break: cost").contains("| 100.0 % apart | (shown) |"));
-    // The small scene: faster than at 200k on 2 threads, slower on 1.
+    // The small scene: faster than at 200k on 2 threads, 4 % slower on 1 (within 5 %).
     assert!(line(
         &text,
-        "water dam break, 20000 particles, 2 thread(s): no slower"
+        "water dam break, 20000 particles, 2 thread(s): per particle-step within 5 %"
     )
     .contains("| 4.000 M against 2.000 M | yes |"));
     assert!(line(
         &text,
-        "water dam break, 20000 particles, 1 thread(s): no slower"
+        "water dam break, 20000 particles, 1 thread(s): per particle-step within 5 %"
     )
-    .contains("| 0.900 M against 1.000 M | **no** |"));
-    // 0.70 M at 20k is under 0.80 M at 195k.
+    .contains("| 0.960 M against 1.000 M | yes |"));
+    // 0.70 M at 20k is 12.5 % under 0.80 M at 195k.
     assert!(
         line(&text, "soil box (periodic), 20000 particles, 2 thread(s)").contains("| **no** |")
     );
@@ -74,4 +74,20 @@ fn checks_compute_speed_ups_and_spreads_from_the_rows() {
         .contains("| 40.0 M | **no** |"));
     // No soil block rows: no soil target.
     assert!(!text.contains("soil block,"));
+}
+
+#[test]
+fn the_3d_periodic_boxes_start_at_one_shear_wave() {
+    let sizes = [3_000, 20_000, 200_000];
+    // 27 spacings (19 683 particles) is the shear flow's wavelength: a smaller box is left out.
+    for kind in [SceneType::WaterBox, SceneType::SoilBox] {
+        assert_eq!(sizes_of(kind, &sizes), vec![20_000, 200_000]);
+    }
+    for kind in [
+        SceneType::Water,
+        SceneType::PlaneWaterBox,
+        SceneType::PlaneSoilBox,
+    ] {
+        assert_eq!(sizes_of(kind, &sizes), sizes.to_vec());
+    }
 }
