@@ -9,6 +9,11 @@ use sphpms::scenario::{self, Scene};
 use sphpms::solver::Solver;
 
 fn blob(material: &str) -> String {
+    in_box(material, [0.2, 0.6])
+}
+
+/// The periodic box with `material` filling the cube `[lo, hi]^3` of it.
+fn in_box(material: &str, [lo, hi]: [f64; 2]) -> String {
     format!(
         r#"
 name = "blob"
@@ -26,8 +31,8 @@ periodic = [true, true, true]
 [[blocks]]
 name = "blob"
 material = "m"
-min = [0.2, 0.2, 0.2]
-max = [0.6, 0.6, 0.6]
+min = [{lo}, {lo}, {lo}]
+max = [{hi}, {hi}, {hi}]
 "#
     )
 }
@@ -70,7 +75,11 @@ fn momentum(s: &Solver) -> (Vec3, f64) {
 /// largest rise of the mechanical energy over its initial value (relative) in the first and
 /// in the second half of the steps.
 fn run_blob(material: &str, steps: usize) -> (f64, [f64; 2]) {
-    let (sc, _) = scenario::load_str(&blob(material), "blob.toml", &[]).unwrap();
+    run_scene(&blob(material), steps)
+}
+
+fn run_scene(text: &str, steps: usize) -> (f64, [f64; 2]) {
+    let (sc, _) = scenario::load_str(text, "blob.toml", &[]).unwrap();
     let mut scene = Scene::build(&sc).unwrap();
     let p = &mut scene.particles;
     let tau = std::f64::consts::TAU / 0.8;
@@ -146,4 +155,24 @@ fn water_blob_with_gradient_correction_conserves_momentum() {
 #[test]
 fn soil_blob_conserves_mass_and_momentum_and_does_not_gain_energy() {
     check("soil", SOIL);
+}
+
+/// A closed box: the medium fills the whole periodic box (no free surface, no walls), and the
+/// pair passes are the default ones (the fast packed passes where the CPU has AVX2; soil
+/// without artificial stress, which would run the reference passes). Over 1 000 steps the
+/// total momentum may change by round-off only.
+fn closed_box(what: &str, material: &str) {
+    let (dp, _) = run_scene(&in_box(material, [0.0, 0.8]), 1000);
+    eprintln!("{what}, closed periodic box, 1000 steps: |dP|/sum m|v| = {dp:.3e}");
+    assert!(dp < 1e-13, "momentum changed by {dp:.3e} of sum m|v|");
+}
+
+#[test]
+fn a_closed_periodic_water_box_keeps_its_momentum_over_1000_steps() {
+    closed_box("water", WATER);
+}
+
+#[test]
+fn a_closed_periodic_soil_box_keeps_its_momentum_over_1000_steps() {
+    closed_box("soil", &SOIL.replace("artificial_stress = 0.3\n", ""));
 }
