@@ -118,8 +118,7 @@ pub(crate) unsafe fn quad(
         _mm256_sub_pd(c.zi, z),
     );
     // Most entries are of no image: their shift (zero) is left out rather than gathered.
-    let wrapped = e.iter().any(|&e| e >> SHIFT_BITS != 0);
-    if let (Some(sh), true) = (c.shifts, wrapped) {
+    if let Some(sh) = c.shifts.filter(|_| e.iter().any(|&e| e >> SHIFT_BITS != 0)) {
         let code = _mm_set_epi32(
             (e[3] >> SHIFT_BITS) as i32,
             (e[2] >> SHIFT_BITS) as i32,

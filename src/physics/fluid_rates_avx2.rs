@@ -9,8 +9,8 @@
 //! gradient correction), on every thread alike, so results stay the same on any number of
 //! threads (but differ by round-off from a machine without AVX2).
 //!
-//! Why: the passes are bound by their instruction count (about 3 per cycle), and four pairs
-//! take one vector instruction where the scalar passes take four (docs/performance.md).
+//! Why: four pairs take one vector instruction where the scalar passes take four, and the
+//! neighbours' fields come by loads rather than gathers (docs/performance.md).
 
 use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
