@@ -89,3 +89,45 @@ pub fn par_bounds(n: usize, f: impl Fn(usize) -> Vec3 + Sync + Send) -> (Vec3, V
 pub fn par_each<A: Send>(a: &mut [A], f: impl Fn(usize, &mut A) + Sync + Send) {
     a.par_iter_mut().enumerate().for_each(|(k, x)| f(k, x));
 }
+
+/// `f(b)` for every block `b < blocks` in `phases` phases: in phase `k` the blocks `b` with
+/// `b % phases == k` side by side (the schedule of the pair-once passes,
+/// `neighbors::half_lists`, whose blocks of one phase never write to the same particle).
+pub fn par_phases(blocks: usize, phases: usize, f: impl Fn(usize) + Sync + Send) {
+    for k in 0..phases.min(blocks) {
+        (k..blocks)
+            .step_by(phases)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .for_each(&f);
+    }
+}
+
+/// A slice that the tasks of [`par_phases`] share, each writing only elements no other
+/// task of its phase writes (the caller's proof).
+pub struct Disjoint<T>(*mut T, usize);
+
+// SAFETY: the tasks write disjoint elements (the callers of `at`).
+unsafe impl<T: Send> Sync for Disjoint<T> {}
+unsafe impl<T: Send> Send for Disjoint<T> {}
+
+impl<T> Disjoint<T> {
+    pub fn new(s: &mut [T]) -> Self {
+        Self(s.as_mut_ptr(), s.len())
+    }
+
+    /// The first element, for a pass that writes through it.
+    pub fn ptr(&self) -> *mut T {
+        self.0
+    }
+
+    /// Element `i`.
+    ///
+    /// # Safety
+    /// No other task writes or reads element `i` meanwhile.
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn at(&self, i: usize) -> &mut T {
+        assert!(i < self.1);
+        unsafe { &mut *self.0.add(i) }
+    }
+}

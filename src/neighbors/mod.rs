@@ -2,9 +2,11 @@
 //! Verlet lists kept across steps on top of it, and a brute-force reference used by the tests.
 pub mod brute_force;
 pub mod cell_list;
+pub mod half_lists;
 pub mod neighbourhood;
 pub mod verlet_list;
 pub use cell_list::{CellList, Domain};
+pub use half_lists::HalfLists;
 pub use neighbourhood::Neighbourhood;
 pub use verlet_list::VerletLists;
 

@@ -68,6 +68,8 @@ pub struct VerletLists {
     blocks: Vec<Block>,
     /// Positions at the last build (m), in the particles' order.
     origin: Vec<Vec3>,
+    /// How many builds these lists have had (what derived lists compare to know they are stale).
+    builds: u64,
 }
 
 impl VerletLists {
@@ -83,6 +85,7 @@ impl VerletLists {
             block_bits: 10,
             blocks: Vec::new(),
             origin: Vec::new(),
+            builds: 0,
         }
     }
 
@@ -102,6 +105,7 @@ impl VerletLists {
         );
         self.origin.clear();
         self.origin.extend_from_slice(pos);
+        self.builds += 1;
         self.block_bits = block_bits(n);
         let block_len = 1 << self.block_bits;
         self.blocks.resize(n.div_ceil(block_len), Block::default());
@@ -163,6 +167,11 @@ impl VerletLists {
     /// The image shifts by code, if any axis is periodic.
     pub fn shifts(&self) -> Option<&[Vec3; 27]> {
         self.periodic.then_some(&self.shifts)
+    }
+
+    /// How many builds these lists have had.
+    pub fn builds(&self) -> u64 {
+        self.builds
     }
 
     /// Squared radius of the support.

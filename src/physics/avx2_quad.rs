@@ -14,39 +14,39 @@ use crate::neighbors::VerletLists;
 use std::arch::x86_64::*;
 
 /// What both passes compute of four listed neighbours of particle `i`.
-pub(crate) struct Quad {
+pub struct Quad {
     /// Their records (the padding lanes: particle `i`'s own).
     rows: [*const f64; 4],
     /// `x_ij` (to the image of the lists' build).
-    pub(crate) dx: __m256d,
-    pub(crate) dy: __m256d,
-    pub(crate) dz: __m256d,
+    pub dx: __m256d,
+    pub dy: __m256d,
+    pub dz: __m256d,
     /// All ones in the lanes of neighbours inside the support.
-    pub(crate) inside: __m256d,
+    pub inside: __m256d,
     /// How many lanes are inside.
-    pub(crate) count: u32,
-    pub(crate) r: __m256d,
+    pub count: u32,
+    pub r: __m256d,
     /// The cubic spline's `F = (dW/dr) / r`.
-    pub(crate) f: __m256d,
+    pub f: __m256d,
 }
 
 /// The constants of a pass over particle `i`'s list.
-pub(crate) struct Reach {
-    pub(crate) xi: __m256d,
-    pub(crate) yi: __m256d,
-    pub(crate) zi: __m256d,
-    pub(crate) r2max: __m256d,
-    pub(crate) inv_h: __m256d,
-    pub(crate) alpha: __m256d,
-    pub(crate) ih2: __m256d,
+pub struct Reach {
+    pub xi: __m256d,
+    pub yi: __m256d,
+    pub zi: __m256d,
+    pub r2max: __m256d,
+    pub inv_h: __m256d,
+    pub alpha: __m256d,
+    pub ih2: __m256d,
     /// The periodic image shifts by code (81 `f64`), if any axis is periodic.
-    pub(crate) shifts: Option<*const f64>,
+    pub shifts: Option<*const f64>,
 }
 
 impl Reach {
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(crate) fn new(kernel: &Kernel, lists: &VerletLists, xi: &Vec3) -> Self {
+    pub fn new(kernel: &Kernel, lists: &VerletLists, xi: &Vec3) -> Self {
         let (alpha, inv_h) = kernel
             .cubic()
             .expect("the AVX2 passes are for the cubic spline");
@@ -70,7 +70,7 @@ impl Quad {
     /// `first + 4` must not exceed the records' stride.
     #[inline]
     #[target_feature(enable = "avx2")]
-    pub(crate) unsafe fn fields(&self, first: usize) -> [__m256d; 4] {
+    pub unsafe fn fields(&self, first: usize) -> [__m256d; 4] {
         unsafe { transposed(&self.rows, first) }
     }
 }
@@ -83,7 +83,14 @@ impl Quad {
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn transposed(rows: &[*const f64; 4], first: usize) -> [__m256d; 4] {
-    let [r0, r1, r2, r3] = rows.map(|r| unsafe { _mm256_loadu_pd(r.add(first)) });
+    rows_of(rows.map(|r| unsafe { _mm256_loadu_pd(r.add(first)) }))
+}
+
+/// The 4×4 transpose: element `k` of the result holds lane `k` of each of the four inputs (as
+/// its lanes 0 to 3).
+#[inline]
+#[target_feature(enable = "avx2")]
+pub fn rows_of([r0, r1, r2, r3]: [__m256d; 4]) -> [__m256d; 4] {
     // (a0 b0 a2 b2), (a1 b1 a3 b3), then the 128-bit halves exchanged.
     let (lo01, hi01) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
     let (lo23, hi23) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
@@ -103,7 +110,7 @@ unsafe fn transposed(rows: &[*const f64; 4], first: usize) -> [__m256d; 4] {
 /// The entries index records of `base`.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) unsafe fn quad(
+pub unsafe fn quad(
     c: &Reach,
     base: *const f64,
     stride: usize,
@@ -186,7 +193,7 @@ pub(crate) unsafe fn quad(
 /// The four entries of list chunk `chunk` of particle `i`, padded with `i` itself (masked out
 /// as not valid by [`quad`]).
 #[inline]
-pub(crate) fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
+pub fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
     if let Ok(full) = <[u32; 4]>::try_from(chunk) {
         return full;
     }
@@ -198,7 +205,7 @@ pub(crate) fn entries(chunk: &[u32], i: usize) -> [u32; 4] {
 /// The four lanes' sum.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) fn sum(v: __m256d) -> Real {
+pub fn sum(v: __m256d) -> Real {
     let mut a = [0.0; 4];
     // SAFETY: `a` holds four f64.
     unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
@@ -208,7 +215,7 @@ pub(crate) fn sum(v: __m256d) -> Real {
 /// `v` in all four lanes of each component.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) fn splat3(v: &Vec3) -> [__m256d; 3] {
+pub fn splat3(v: &Vec3) -> [__m256d; 3] {
     [
         _mm256_set1_pd(v.x),
         _mm256_set1_pd(v.y),
@@ -219,7 +226,7 @@ pub(crate) fn splat3(v: &Vec3) -> [__m256d; 3] {
 /// `(a - b)·x` in each lane, summed as `(x + y) + z` like the scalar passes' dot products.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) fn diff_dot(a: &[__m256d; 3], b: [__m256d; 3], x: &[__m256d; 3]) -> __m256d {
+pub fn diff_dot(a: &[__m256d; 3], b: [__m256d; 3], x: &[__m256d; 3]) -> __m256d {
     _mm256_add_pd(
         _mm256_add_pd(
             _mm256_mul_pd(_mm256_sub_pd(a[0], b[0]), x[0]),

@@ -1,11 +1,14 @@
 //! Physics as per-particle and per-pair functions. None of them touches threads: the solver's
 //! runner decides the parallel loops and calls these for particle `i`.
 #[cfg(target_arch = "x86_64")]
-mod avx2_quad;
+#[doc(hidden)]
+pub mod avx2_quad;
 pub mod eos;
 pub mod fluid_rates;
 #[cfg(target_arch = "x86_64")]
 pub mod fluid_rates_avx2;
+#[cfg(target_arch = "x86_64")]
+pub mod fluid_rates_once_avx2;
 pub mod gradient_correction_bonet_lok1999;
 pub mod models;
 pub mod pair_passes;

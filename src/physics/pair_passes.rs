@@ -78,6 +78,70 @@ impl PairPasses {
         water_acceleration(v, rec, lists, i)
     }
 
+    /// Whether the pair-once forms of the passes run (`fluid_rates_once_avx2`,
+    /// `soil::rates_once_avx2`; AVX2 only: without it the two-sided passes run).
+    pub fn pair_once(&self) -> bool {
+        self.avx2
+    }
+
+    /// `fluid_rates_once_avx2::water_acceleration` of particle `i` over its `half` lists.
+    ///
+    /// # Safety
+    /// [`PairPasses::pair_once`] must hold, and no other thread may touch the rows of
+    /// `partner` that `i`'s owned pairs name meanwhile.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    pub unsafe fn acceleration_once(
+        &self,
+        v: &WaterPass,
+        rec: &[MomentumIn],
+        lists: &VerletLists,
+        half: (&[u32], &[u32]),
+        i: usize,
+        partner: *mut [Real; 4],
+    ) -> (Vec3, u32) {
+        debug_assert!(self.avx2 && v.correction.is_none());
+        unsafe { super::fluid_rates_once_avx2::water_acceleration(v, rec, lists, half, i, partner) }
+    }
+
+    /// `fluid_rates_once_avx2::water_continuity` of particle `i` over its `half` lists.
+    ///
+    /// # Safety
+    /// As [`PairPasses::acceleration_once`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    pub unsafe fn continuity_once(
+        &self,
+        v: &WaterPass,
+        rec: &[ContinuityIn],
+        lists: &VerletLists,
+        half: (&[u32], &[u32]),
+        i: usize,
+        partner: *mut Real,
+    ) -> Real {
+        debug_assert!(self.avx2);
+        unsafe { super::fluid_rates_once_avx2::water_continuity(v, rec, lists, half, i, partner) }
+    }
+
+    /// `soil::rates_once_avx2::soil_acceleration` of particle `i` over its `half` lists.
+    ///
+    /// # Safety
+    /// As [`PairPasses::acceleration_once`].
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    pub unsafe fn soil_acceleration_once(
+        &self,
+        v: &SoilPass,
+        rec: &[SoilMomentumIn],
+        lists: &VerletLists,
+        half: (&[u32], &[u32]),
+        i: usize,
+        partner: *mut [Real; 4],
+    ) -> (Vec3, u32) {
+        debug_assert!(self.avx2);
+        unsafe { super::soil::rates_once_avx2::soil_acceleration(v, rec, lists, half, i, partner) }
+    }
+
     /// [`soil_continuity_packed`] of particle `i`.
     #[inline]
     pub fn soil_continuity(

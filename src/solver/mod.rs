@@ -11,6 +11,8 @@
 mod body_pair_correction;
 mod coupling;
 mod integrate;
+#[cfg(target_arch = "x86_64")]
+pub mod pair_once;
 pub mod pipeline;
 mod soil;
 pub mod timestep;

@@ -5,9 +5,11 @@
 //! artificial stress, Coulomb walls and the gradient correction.
 
 use super::coupling::BodyCoupling;
+#[cfg(target_arch = "x86_64")]
+use super::pair_once;
 use super::Scratch;
 use crate::math::{Mat3, Real, Vec3};
-use crate::neighbors::VerletLists;
+use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2, par_zip3};
 use crate::particles::{Kind, Particles};
 use crate::physics::gradient_correction_bonet_lok1999::{correction_matrix, CorrectedPairs};
@@ -39,6 +41,10 @@ pub(in crate::solver) struct SoilPasses {
     continuity_in: Vec<SoilContinuityIn>,
     /// Artificial stress `R_i` of each particle (empty when switched off).
     art: Vec<Mat3>,
+    /// The pair-once force pass's pairs and the partners' sums (scenes without bodies,
+    /// `once`).
+    half: HalfLists,
+    partner_acc: Vec<[Real; 4]>,
 }
 
 impl SoilPasses {
@@ -58,6 +64,8 @@ impl SoilPasses {
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
             art: Vec::new(),
+            half: HalfLists::default(),
+            partner_acc: Vec::new(),
         }
     }
 
@@ -70,6 +78,15 @@ impl SoilPasses {
         } else {
             self.chosen
         };
+    }
+
+    /// The packed form's AVX2 passes, if the force pass runs pair-once: in a scene without
+    /// bodies (whose couplings take some pairs out of the medium's passes).
+    fn once(&self, scene: &Scene) -> Option<PairPasses> {
+        match self.form {
+            SoilForm::Packed(f) if f.pair_once() && scene.bodies.is_empty() => Some(f),
+            _ => None,
+        }
     }
 
     pub fn form_name(&self) -> &'static str {
@@ -132,6 +149,14 @@ impl SoilPasses {
             },
             _ => self.view_of(scene, visc_vel, correction, dt),
         };
+        #[cfg(target_arch = "x86_64")]
+        if let Some(f) = self.once(scene) {
+            self.half.update(lists, &p.kind);
+            let rates = (&mut self.partner_acc, &mut acc[..], &mut pairs[..]);
+            pair_once::soil_force(f, &pass, records, lists, &self.half, &p.kind, rates);
+            coupling.swap_state(&mut scene.particles);
+            return;
+        }
         par_zip2(acc, pairs, |i, a, n| {
             (*a, *n) = if view.f.kind[i] == Kind::Wall {
                 (Vec3::zeros(), 0)

@@ -3,9 +3,11 @@
 //! right before it, in the form chosen at construction.
 
 use super::coupling::BodyCoupling;
+#[cfg(target_arch = "x86_64")]
+use super::pair_once;
 use super::Scratch;
 use crate::math::{Mat3, Real};
-use crate::neighbors::VerletLists;
+use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2};
 use crate::particles::{Kind, Particles};
 use crate::physics::fluid_rates::{water_acceleration, ContinuityIn, MomentumIn, WaterPass};
@@ -24,6 +26,10 @@ pub(in crate::solver) struct WaterPasses {
     continuity_form: PairPasses,
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
+    /// The pair-once passes' pairs and the partners' sums (scenes without bodies, `once`).
+    half: HalfLists,
+    partner_acc: Vec<[Real; 4]>,
+    partner_drho: Vec<Real>,
 }
 
 impl WaterPasses {
@@ -38,12 +44,25 @@ impl WaterPasses {
             continuity_form: form,
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
+            half: HalfLists::default(),
+            partner_acc: Vec::new(),
+            partner_drho: Vec::new(),
         }
     }
 
     /// `"avx2"`, `"scalar"` or `"avx2 continuity, scalar force"`.
     pub fn form_name(&self) -> &'static str {
         self.continuity_form.name(self.model.gradient_correction)
+    }
+
+    /// Whether the force (`force`) or the continuity pass runs pair-once: the AVX2 form,
+    /// without the gradient correction, in a scene without bodies (whose couplings take some
+    /// pairs out of the medium's passes).
+    fn once(&self, form: PairPasses, scene: &Scene) -> bool {
+        cfg!(target_arch = "x86_64")
+            && form.pair_once()
+            && !self.model.gradient_correction
+            && scene.bodies.is_empty()
     }
 
     fn pass<'a>(&self, scene: &Scene, correction: &'a [Mat3]) -> WaterPass<'a> {
@@ -87,6 +106,17 @@ impl WaterPasses {
             ..
         } = scratch;
         let pass = self.pass(scene, correction);
+        #[cfg(target_arch = "x86_64")]
+        if self.once(self.force_form, scene) {
+            let pass = WaterPass {
+                correction: CorrectedPairs::None,
+                ..pass
+            };
+            let (records, form) = (&self.momentum_in, self.force_form);
+            self.half.update(lists, &p.kind);
+            let rates = (&mut self.partner_acc, &mut acc[..], &mut pairs[..]);
+            return pair_once::water_force(form, &pass, records, lists, &self.half, &p.kind, rates);
+        }
         coupling.water_own_pairs(&pass, &mut self.momentum_in, lists, p, &self.model.eos);
         let (records, form, kind) = (&self.momentum_in, self.force_form, &p.kind);
         let coupling = &*coupling;
@@ -161,6 +191,15 @@ impl WaterPasses {
             medium: (kind[i] == Kind::Medium) as u8 as Real,
         });
         let pass = self.pass(scene, &scratch.correction);
+        #[cfg(target_arch = "x86_64")]
+        if self.once(self.continuity_form, scene) {
+            let (records, form) = (&self.continuity_in, self.continuity_form);
+            self.half.update(lists, kind);
+            let rates = (&mut self.partner_drho, &mut scratch.drho[..]);
+            return pair_once::water_continuity(
+                form, &pass, records, lists, &self.half, kind, rates,
+            );
+        }
         let (records, form) = (&self.continuity_in, self.continuity_form);
         par_map(&mut scratch.drho, |i| {
             if !kind[i].moves() {

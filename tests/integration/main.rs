@@ -18,6 +18,7 @@ mod layers;
 mod lost_particles;
 mod mixed_precision;
 mod neighbors;
+mod pair_once;
 mod plane;
 mod plots;
 mod report_queue;
