@@ -42,8 +42,9 @@ pub struct Timing {
     pub simulated_s: f64,
     pub wall_s_per_simulated_s: f64,
     pub threads: usize,
-    /// The form of the pair passes: `"avx2"` or `"scalar"` (the water passes use AVX2 where
-    /// the CPU has it; results differ by round-off between the two). Empty in older summaries.
+    /// The form of the pair passes: `"avx2"`, `"avx2 pair-once"`, `"avx2, pair-once force"`,
+    /// `"avx2 continuity, scalar force"` or `"scalar"` (`Solver::pair_passes`; the forms
+    /// differ by round-off). Empty in older summaries.
     #[serde(default)]
     pub pair_passes: String,
 }

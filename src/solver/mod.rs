@@ -359,10 +359,11 @@ impl Solver {
     }
 
     /// The form the pair passes run in, for the run's summary: `"avx2"` or `"scalar"`, chosen
-    /// by the CPU and the kernel; water's force pass with the gradient correction and soil's
-    /// passes with artificial stress, Coulomb walls or the gradient correction are scalar.
+    /// by the CPU and the kernel (`"avx2 pair-once"` for water and `"avx2, pair-once force"`
+    /// for soil in a scene without bodies); water's force pass with the gradient correction and
+    /// soil's passes with artificial stress, Coulomb walls or the gradient correction are scalar.
     pub fn pair_passes(&self) -> &'static str {
-        self.pipeline.form_name()
+        self.pipeline.form_name(&self.scene)
     }
 
     /// The Verlet lists the passes scan.

@@ -147,11 +147,11 @@ impl Pipeline {
         }
     }
 
-    /// The form the pair passes run in, for the run's summary.
-    pub fn form_name(&self) -> &'static str {
+    /// The form the pair passes run in for `scene`, for the run's summary.
+    pub fn form_name(&self, scene: &crate::scenario::Scene) -> &'static str {
         match &self.passes {
-            MediumPasses::Water(w) => w.form_name(),
-            MediumPasses::Soil(s) => s.form_name(),
+            MediumPasses::Water(w) => w.form_name(scene),
+            MediumPasses::Soil(s) => s.form_name(scene),
         }
     }
 }

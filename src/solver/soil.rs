@@ -89,8 +89,10 @@ impl SoilPasses {
         }
     }
 
-    pub fn form_name(&self) -> &'static str {
+    /// `"avx2, pair-once force"`, `"avx2"` or `"scalar"`.
+    pub fn form_name(&self, scene: &Scene) -> &'static str {
         match self.form {
+            _ if self.once(scene).is_some() => "avx2, pair-once force",
             SoilForm::Packed(f) => f.name(false),
             SoilForm::Reference => "scalar",
         }

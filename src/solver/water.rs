@@ -50,9 +50,13 @@ impl WaterPasses {
         }
     }
 
-    /// `"avx2"`, `"scalar"` or `"avx2 continuity, scalar force"`.
-    pub fn form_name(&self) -> &'static str {
-        self.continuity_form.name(self.model.gradient_correction)
+    /// `"avx2 pair-once"`, `"avx2"`, `"scalar"` or `"avx2 continuity, scalar force"`.
+    pub fn form_name(&self, scene: &Scene) -> &'static str {
+        if self.once(self.continuity_form, scene) {
+            "avx2 pair-once"
+        } else {
+            self.continuity_form.name(self.model.gradient_correction)
+        }
     }
 
     /// Whether the force (`force`) or the continuity pass runs pair-once: the AVX2 form,
