@@ -6,14 +6,24 @@
 
 use crate::math::{Real, Vec3};
 use crate::neighbors::{HalfLists, VerletLists};
-use crate::parallel::{par_for, par_phases, par_zip2, Disjoint};
+use crate::parallel::{par_phases, par_zip2, par_zip3, Disjoint};
 use crate::particles::Kind;
 use crate::physics::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::physics::pair_passes::PairPasses;
 use crate::physics::soil::rates_packed::{SoilMomentumIn, SoilPass};
 
+/// `v` as `n` zeros: kept as it is if it has `n` rows already, since every pass leaves its
+/// partners' rows zero (it takes each row as it adds it), so that no pass clears them first.
+fn zeros<T: Default + Clone>(v: &mut Vec<T>, n: usize) {
+    if v.len() != n {
+        v.clear();
+        v.resize(n, T::default());
+    }
+}
+
 /// The force pass: every particle's acceleration (gravity included; walls zero) and pairs in
-/// the support into `acc` and `pairs`; `partner` is scratch. `half` must be up to date with
+/// the support into `acc` and `pairs`; `partner` is scratch (all zeros, as the passes leave
+/// it, or of another length). `half` must be up to date with
 /// `lists` (`HalfLists::update`).
 ///
 /// # Panics
@@ -28,8 +38,7 @@ pub fn water_force(
     (partner, acc, pairs): (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
 ) {
     assert!(form.pair_once() && pass.correction.is_none());
-    partner.clear();
-    partner.resize(kind.len(), [0.0; 4]);
+    zeros(partner, kind.len());
     let bounds = half.bounds();
     let rows = Disjoint::new(partner);
     let (own, count) = (Disjoint::new(acc), Disjoint::new(pairs));
@@ -44,12 +53,11 @@ pub fn water_force(
             }
         }
     });
-    let partner = &*partner;
-    par_zip2(acc, pairs, |i, a, n| {
+    par_zip3(acc, pairs, partner, |i, a, n, row| {
+        let r = std::mem::take(row);
         if kind[i] == Kind::Wall {
             (*a, *n) = (Vec3::zeros(), 0);
         } else {
-            let r = partner[i];
             *a = (*a + Vec3::new(r[0], r[1], r[2])) + pass.gravity;
             *n += r[3] as u32;
         }
@@ -71,8 +79,7 @@ pub fn water_continuity(
     (partner, drho): (&mut Vec<Real>, &mut [Real]),
 ) {
     assert!(form.pair_once());
-    partner.clear();
-    partner.resize(kind.len(), 0.0);
+    zeros(partner, kind.len());
     let bounds = half.bounds();
     let rows = Disjoint::new(partner);
     let own = Disjoint::new(drho);
@@ -84,13 +91,9 @@ pub fn water_continuity(
             }
         }
     });
-    let partner = &*partner;
-    par_for(drho, |i, d| {
-        *d = if kind[i].moves() {
-            *d + partner[i]
-        } else {
-            0.0
-        };
+    par_zip2(drho, partner, |i, d, row| {
+        let r = std::mem::take(row);
+        *d = if kind[i].moves() { *d + r } else { 0.0 };
     });
 }
 
@@ -109,8 +112,7 @@ pub fn soil_force(
     (partner, acc, pairs): (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
 ) {
     assert!(form.pair_once());
-    partner.clear();
-    partner.resize(kind.len(), [0.0; 4]);
+    zeros(partner, kind.len());
     let bounds = half.bounds();
     let rows = Disjoint::new(partner);
     let (own, count) = (Disjoint::new(acc), Disjoint::new(pairs));
@@ -123,12 +125,11 @@ pub fn soil_force(
             }
         }
     });
-    let partner = &*partner;
-    par_zip2(acc, pairs, |i, a, n| {
+    par_zip3(acc, pairs, partner, |i, a, n, row| {
+        let r = std::mem::take(row);
         if kind[i] == Kind::Wall {
             (*a, *n) = (Vec3::zeros(), 0);
         } else {
-            let r = partner[i];
             *a = (*a + Vec3::new(r[0], r[1], r[2])) + pass.gravity;
             *n += r[3] as u32;
         }
