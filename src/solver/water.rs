@@ -112,10 +112,6 @@ impl WaterPasses {
         let pass = self.pass(scene, correction);
         #[cfg(target_arch = "x86_64")]
         if self.once(self.force_form, scene) {
-            let pass = WaterPass {
-                correction: CorrectedPairs::None,
-                ..pass
-            };
             let (records, form) = (&self.momentum_in, self.force_form);
             self.half.update(lists, &p.kind);
             let rates = (&mut self.partner_acc, &mut acc[..], &mut pairs[..]);
