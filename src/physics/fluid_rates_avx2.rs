@@ -12,12 +12,75 @@
 //! Why: four pairs take one vector instruction where the scalar passes take four, and the
 //! neighbours' fields come by loads rather than gathers (docs/performance.md).
 
-use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Reach};
+use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
 use crate::math::{Real, Vec3};
 use crate::neighbors::VerletLists;
 use crate::physics::models::Diffusion;
 use std::arch::x86_64::*;
+
+/// What the density diffusion of the continuity pass holds of particle `i` for its pairs.
+pub(crate) struct DiffusionOf {
+    /// Whether `i` diffuses at all (a medium particle, the diffusion on).
+    pub(crate) on: bool,
+    fourtakas: bool,
+    rhoi: __m256d,
+    g: [__m256d; 3],
+    hydro_k: __m256d,
+    inv_c0_sq: __m256d,
+}
+
+impl DiffusionOf {
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn new(v: &WaterPass, ri: &ContinuityIn) -> Self {
+        let w = &v.water;
+        Self {
+            on: w.diffusion != Diffusion::None && w.delta > 0.0 && ri.medium > 0.0,
+            fourtakas: w.diffusion == Diffusion::Fourtakas,
+            rhoi: _mm256_set1_pd(ri.rho),
+            g: splat3(&v.gravity),
+            hydro_k: _mm256_set1_pd(-w.eos.rho0),
+            inv_c0_sq: _mm256_set1_pd(1.0 / (w.eos.c0 * w.eos.c0)),
+        }
+    }
+
+    /// The pairs that diffuse (medium neighbours inside the support, not at `r = 0`), and their
+    /// `ψ_ij F` (Molteni & Colagrossi's `ψ = −2 (ρ_j − ρ_i)`, less the hydrostatic part with
+    /// Fourtakas') and volumes; `None` if no pair of the quad diffuses.
+    ///
+    /// # Safety
+    /// `q`'s records must be `ContinuityIn` (10 `f64`).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn pair(&self, q: &Quad) -> Option<(__m256d, __m256d, __m256d)> {
+        let zero = _mm256_setzero_pd();
+        let [_, rhoj, volume, medium] = unsafe { q.fields(6) };
+        let medium = _mm256_cmp_pd::<_CMP_GT_OQ>(medium, zero);
+        let mask = _mm256_and_pd(
+            _mm256_and_pd(q.inside, medium),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(q.r, zero),
+        );
+        if _mm256_movemask_pd(mask) == 0 {
+            return None;
+        }
+        let hydro = if self.fourtakas {
+            let [gx, gy, gz] = self.g;
+            let gdot = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(gx, q.dx), _mm256_mul_pd(gy, q.dy)),
+                _mm256_mul_pd(gz, q.dz),
+            );
+            _mm256_mul_pd(_mm256_mul_pd(self.hydro_k, gdot), self.inv_c0_sq)
+        } else {
+            zero
+        };
+        let psi = _mm256_mul_pd(
+            _mm256_set1_pd(-2.0),
+            _mm256_sub_pd(_mm256_sub_pd(rhoj, self.rhoi), hydro),
+        );
+        Some((mask, _mm256_mul_pd(psi, q.f), volume))
+    }
+}
 
 /// [`super::fluid_rates::water_continuity`] of particle `i` over Verlet lists, four neighbours
 /// at a time (module doc).
@@ -38,21 +101,10 @@ pub unsafe fn water_continuity(
     let w = &v.water;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && ri.medium > 0.0;
-    let fourtakas = w.diffusion == Diffusion::Fourtakas;
+    let diffusion = DiffusionOf::new(v, ri);
     let base = rec.as_ptr() as *const f64;
     let vi = splat3(&ri.vel);
-    let rhoi = _mm256_set1_pd(ri.rho);
     let zero = _mm256_setzero_pd();
-    let (gx, gy, gz) = (
-        _mm256_set1_pd(v.gravity.x),
-        _mm256_set1_pd(v.gravity.y),
-        _mm256_set1_pd(v.gravity.z),
-    );
-    let (hydro_k, inv_c0_sq) = (
-        _mm256_set1_pd(-w.eos.rho0),
-        _mm256_set1_pd(1.0 / (w.eos.c0 * w.eos.c0)),
-    );
     let mut acc = zero;
     let mut accd = zero;
     for chunk in lists.list(i).chunks(4) {
@@ -64,32 +116,13 @@ pub unsafe fn water_continuity(
         let dot = diff_dot(&vi, [vx, vy, vz], &[q.dx, q.dy, q.dz]);
         let term = _mm256_mul_pd(_mm256_mul_pd(mass, dot), q.f);
         acc = _mm256_add_pd(acc, _mm256_and_pd(term, q.inside));
-        if !diffusion {
+        if !diffusion.on {
             continue;
         }
-        let [_, rhoj, volume, medium] = unsafe { q.fields(6) };
-        let medium = _mm256_cmp_pd::<_CMP_GT_OQ>(medium, zero);
-        let mask = _mm256_and_pd(
-            _mm256_and_pd(q.inside, medium),
-            _mm256_cmp_pd::<_CMP_GT_OQ>(q.r, zero),
-        );
-        if _mm256_movemask_pd(mask) == 0 {
+        let Some((mask, psi_f, volume)) = (unsafe { diffusion.pair(&q) }) else {
             continue;
-        }
-        let hydro = if fourtakas {
-            let gdot = _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(gx, q.dx), _mm256_mul_pd(gy, q.dy)),
-                _mm256_mul_pd(gz, q.dz),
-            );
-            _mm256_mul_pd(_mm256_mul_pd(hydro_k, gdot), inv_c0_sq)
-        } else {
-            zero
         };
-        let psi = _mm256_mul_pd(
-            _mm256_set1_pd(-2.0),
-            _mm256_sub_pd(_mm256_sub_pd(rhoj, rhoi), hydro),
-        );
-        let dterm = _mm256_mul_pd(_mm256_mul_pd(psi, q.f), volume);
+        let dterm = _mm256_mul_pd(psi_f, volume);
         accd = _mm256_add_pd(accd, _mm256_and_pd(dterm, mask));
     }
     sum(acc) + w.delta * v.kernel.h * w.eos.c0 * sum(accd)

@@ -14,10 +14,10 @@
 
 use super::avx2_quad::{diff_dot, entries, quad, rows_of, splat3, sum, Quad, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
+use super::fluid_rates_avx2::DiffusionOf;
 use crate::math::{Real, Vec3};
 use crate::neighbors::verlet_list::INDEX_MASK;
 use crate::neighbors::VerletLists;
-use crate::physics::models::Diffusion;
 use std::arch::x86_64::*;
 
 /// The pairs' `F coef` (zero outside the support), with `coef = p_i/ρ_i² + p_j/ρ_j² + Π_ij`
@@ -144,21 +144,11 @@ pub unsafe fn water_continuity(
     let w = &v.water;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
-    let diffusion = w.diffusion != Diffusion::None && w.delta > 0.0 && ri.medium > 0.0;
-    let fourtakas = w.diffusion == Diffusion::Fourtakas;
+    let diffusion = DiffusionOf::new(v, ri);
     let base = rec.as_ptr() as *const f64;
     let vi = splat3(&ri.vel);
-    let (rhoi, mi, voli) = (
-        _mm256_set1_pd(ri.rho),
-        _mm256_set1_pd(ri.mass),
-        _mm256_set1_pd(ri.volume),
-    );
+    let (mi, voli) = (_mm256_set1_pd(ri.mass), _mm256_set1_pd(ri.volume));
     let zero = _mm256_setzero_pd();
-    let g = splat3(&v.gravity);
-    let (hydro_k, inv_c0_sq) = (
-        _mm256_set1_pd(-w.eos.rho0),
-        _mm256_set1_pd(1.0 / (w.eos.c0 * w.eos.c0)),
-    );
     let k_diffusion = w.delta * v.kernel.h * w.eos.c0;
     let kd = _mm256_set1_pd(k_diffusion);
     let (mut acc, mut accd) = (zero, zero);
@@ -168,7 +158,7 @@ pub unsafe fn water_continuity(
             let Some(q) = (unsafe { quad(&c, base, STRIDE, &e, chunk.len()) }) else {
                 continue;
             };
-            // Fields 3-5 the velocity, 6 the mass, 7 ρ, 8 the volume, 9 the medium flag.
+            // Fields 3-5 the velocity, 6 the mass (7-9 read by `DiffusionOf::pair`).
             let [vx, vy, vz, mass] = unsafe { q.fields(3) };
             // (v_i − v_j)·x_ij F: the same for both particles of the pair.
             let dot_f = _mm256_and_pd(
@@ -177,33 +167,16 @@ pub unsafe fn water_continuity(
             );
             acc = _mm256_add_pd(acc, _mm256_mul_pd(mass, dot_f));
             let mut theirs = _mm256_mul_pd(mi, dot_f);
-            if diffusion {
-                let [_, rhoj, volume, medium] = unsafe { q.fields(6) };
-                let mask = _mm256_and_pd(
-                    _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_GT_OQ>(medium, zero)),
-                    _mm256_cmp_pd::<_CMP_GT_OQ>(q.r, zero),
-                );
-                if _mm256_movemask_pd(mask) != 0 {
-                    let hydro = if fourtakas {
-                        let gdot = diff_dot(&g, [zero, zero, zero], &[q.dx, q.dy, q.dz]);
-                        _mm256_mul_pd(_mm256_mul_pd(hydro_k, gdot), inv_c0_sq)
-                    } else {
-                        zero
-                    };
-                    // ψ_ij F = −2 ((ρ_j − ρ_i) − hydro_ij) F, and ψ_ji = −ψ_ij.
-                    let psi_f = _mm256_and_pd(
-                        _mm256_mul_pd(
-                            _mm256_mul_pd(
-                                _mm256_set1_pd(-2.0),
-                                _mm256_sub_pd(_mm256_sub_pd(rhoj, rhoi), hydro),
-                            ),
-                            q.f,
-                        ),
-                        mask,
-                    );
-                    accd = _mm256_add_pd(accd, _mm256_mul_pd(psi_f, volume));
-                    theirs = _mm256_sub_pd(theirs, _mm256_mul_pd(kd, _mm256_mul_pd(psi_f, voli)));
-                }
+            // ψ_ji = −ψ_ij.
+            let pair = if diffusion.on {
+                unsafe { diffusion.pair(&q) }
+            } else {
+                None
+            };
+            if let Some((mask, psi_f, volume)) = pair {
+                let psi_f = _mm256_and_pd(psi_f, mask);
+                accd = _mm256_add_pd(accd, _mm256_mul_pd(psi_f, volume));
+                theirs = _mm256_sub_pd(theirs, _mm256_mul_pd(kd, _mm256_mul_pd(psi_f, voli)));
             }
             if !both {
                 continue;

@@ -23,8 +23,7 @@ fn zeros<T: Default + Clone>(v: &mut Vec<T>, n: usize) {
 
 /// The force pass: every particle's acceleration (gravity included; walls zero) and pairs in
 /// the support into `acc` and `pairs`; `partner` is scratch (all zeros, as the passes leave
-/// it, or of another length). `half` must be up to date with
-/// `lists` (`HalfLists::update`).
+/// it, or of another length). `half` must be up to date with `lists` (`HalfLists::update`).
 ///
 /// # Panics
 /// If `form` has no pair-once form (`PairPasses::pair_once`) or `pass` corrects gradients.
@@ -35,22 +34,35 @@ pub fn water_force(
     lists: &VerletLists,
     half: &HalfLists,
     kind: &[Kind],
-    (partner, acc, pairs): (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
+    rates: (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
 ) {
     assert!(form.pair_once() && pass.correction.is_none());
+    // SAFETY: `form` has the pair-once form (asserted); `force` passes the caller's promise on.
+    let one =
+        |i, rows| unsafe { form.acceleration_once(pass, records, lists, half.of(i), i, rows) };
+    force(half, kind, pass.gravity, rates, one);
+}
+
+/// The force passes' schedule: `one(i, rows)` (particle `i`'s own sum and pair count, its
+/// partners' shares added to `rows`) for every non-wall particle, block by block in the phases
+/// of `half`, then each particle's own sum, its partners' and gravity added.
+fn force(
+    half: &HalfLists,
+    kind: &[Kind],
+    gravity: Vec3,
+    (partner, acc, pairs): (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
+    one: impl Fn(usize, *mut [Real; 4]) -> (Vec3, u32) + Sync + Send,
+) {
     zeros(partner, kind.len());
     let bounds = half.bounds();
     let rows = Disjoint::new(partner);
     let (own, count) = (Disjoint::new(acc), Disjoint::new(pairs));
     par_phases(bounds.len() - 1, half.phases(), |b| {
         for i in (bounds[b]..bounds[b + 1]).filter(|&i| kind[i] != Kind::Wall) {
-            // SAFETY: `form` has the pair-once form (asserted); block `b`'s owned pairs name
-            // particles of blocks `b` to `b + phases - 1` only (`HalfLists::phases`), which no
-            // other task of this phase touches, and `i` is of block `b`.
-            unsafe {
-                (*own.at(i), *count.at(i)) =
-                    form.acceleration_once(pass, records, lists, half.of(i), i, rows.ptr());
-            }
+            // SAFETY: block `b`'s owned pairs name particles of blocks `b` to
+            // `b + phases - 1` only (`HalfLists::phases`), which no other task of this phase
+            // touches, and `i` is of block `b`.
+            unsafe { (*own.at(i), *count.at(i)) = one(i, rows.ptr()) };
         }
     });
     par_zip3(acc, pairs, partner, |i, a, n, row| {
@@ -58,7 +70,7 @@ pub fn water_force(
         if kind[i] == Kind::Wall {
             (*a, *n) = (Vec3::zeros(), 0);
         } else {
-            *a = (*a + Vec3::new(r[0], r[1], r[2])) + pass.gravity;
+            *a = (*a + Vec3::new(r[0], r[1], r[2])) + gravity;
             *n += r[3] as u32;
         }
     });
@@ -85,7 +97,7 @@ pub fn water_continuity(
     let own = Disjoint::new(drho);
     par_phases(bounds.len() - 1, half.phases(), |b| {
         for i in (bounds[b]..bounds[b + 1]).filter(|&i| kind[i].moves()) {
-            // SAFETY: as in `water_force`.
+            // SAFETY: `form` has the pair-once form (asserted); the rows as in `force`.
             unsafe {
                 *own.at(i) = form.continuity_once(pass, records, lists, half.of(i), i, rows.ptr());
             }
@@ -109,29 +121,11 @@ pub fn soil_force(
     lists: &VerletLists,
     half: &HalfLists,
     kind: &[Kind],
-    (partner, acc, pairs): (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
+    rates: (&mut Vec<[Real; 4]>, &mut [Vec3], &mut [u32]),
 ) {
     assert!(form.pair_once());
-    zeros(partner, kind.len());
-    let bounds = half.bounds();
-    let rows = Disjoint::new(partner);
-    let (own, count) = (Disjoint::new(acc), Disjoint::new(pairs));
-    par_phases(bounds.len() - 1, half.phases(), |b| {
-        for i in (bounds[b]..bounds[b + 1]).filter(|&i| kind[i] != Kind::Wall) {
-            // SAFETY: as in `water_force`.
-            unsafe {
-                (*own.at(i), *count.at(i)) =
-                    form.soil_acceleration_once(pass, records, lists, half.of(i), i, rows.ptr());
-            }
-        }
-    });
-    par_zip3(acc, pairs, partner, |i, a, n, row| {
-        let r = std::mem::take(row);
-        if kind[i] == Kind::Wall {
-            (*a, *n) = (Vec3::zeros(), 0);
-        } else {
-            *a = (*a + Vec3::new(r[0], r[1], r[2])) + pass.gravity;
-            *n += r[3] as u32;
-        }
-    });
+    // SAFETY: as in `water_force`.
+    let one =
+        |i, rows| unsafe { form.soil_acceleration_once(pass, records, lists, half.of(i), i, rows) };
+    force(half, kind, pass.gravity, rates, one);
 }

@@ -8,7 +8,7 @@
 use super::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::VerletLists;
-use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Reach};
+use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use std::arch::x86_64::*;
 
 #[inline]
@@ -77,6 +77,75 @@ pub unsafe fn soil_continuity(
     (sum(drho), Mat3::from_row_slice(&out))
 }
 
+/// What the soil force pass holds of particle `i` for its pairs.
+pub(crate) struct ForceOf {
+    vi: [__m256d; 3],
+    si: [__m256d; 6],
+    rhoi: __m256d,
+    vh: __m256d,
+    eps: __m256d,
+    half: __m256d,
+    alpha_c: __m256d,
+    beta: __m256d,
+}
+
+impl ForceOf {
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) fn new(v: &SoilPass, ri: &SoilMomentumIn) -> Self {
+        let (s, h) = (&v.soil, v.kernel.h);
+        Self {
+            vi: splat3(&ri.visc_vel),
+            si: ri.s.map(|e| _mm256_set1_pd(e)),
+            rhoi: _mm256_set1_pd(ri.rho),
+            vh: _mm256_set1_pd(h),
+            eps: _mm256_set1_pd(0.01 * h * h),
+            half: _mm256_set1_pd(0.5),
+            alpha_c: _mm256_set1_pd(-s.alpha * s.wave_speed),
+            beta: _mm256_set1_pd(s.beta),
+        }
+    }
+
+    /// The pairs' `(S_ij − Π_ij) x_ij` (Monaghan's Π for approaching pairs,
+    /// `viscosity::monaghan_pi`) and the neighbours' masses.
+    ///
+    /// # Safety
+    /// `q`'s records must be `SoilMomentumIn` (14 `f64`).
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn pair(&self, q: &Quad) -> ([__m256d; 3], __m256d) {
+        let x = [q.dx, q.dy, q.dz];
+        let zero = _mm256_setzero_pd();
+        // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8-13 σ/ρ².
+        let [vjx, vjy, vjz, rhoj] = unsafe { q.fields(3) };
+        let [mass, s0, s1, s2] = unsafe { q.fields(7) };
+        let [_, s3, s4, s5] = unsafe { q.fields(10) };
+        let sjs = [s0, s1, s2, s3, s4, s5];
+        let vx = diff_dot(&self.vi, [vjx, vjy, vjz], &x);
+        let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
+        let pi = if _mm256_movemask_pd(viscous) != 0 {
+            let mu = _mm256_div_pd(mul(self.vh, vx), add(mul(q.r, q.r), self.eps));
+            let rho_mean = mul(self.half, add(self.rhoi, rhoj));
+            let pi = _mm256_div_pd(
+                add(mul(self.alpha_c, mu), mul(mul(self.beta, mu), mu)),
+                rho_mean,
+            );
+            _mm256_and_pd(pi, viscous)
+        } else {
+            zero
+        };
+        let sj = |k: usize| add(self.si[k], sjs[k]);
+        let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
+        let (xy, xz, yz) = (sj(3), sj(4), sj(5));
+        let t = [
+            add(add(mul(xx, x[0]), mul(xy, x[1])), mul(xz, x[2])),
+            add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])),
+            add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])),
+        ];
+        (t, mass)
+    }
+}
+
 /// [`super::rates_packed::soil_acceleration_packed`] of particle `i` over Verlet lists.
 ///
 /// # Safety
@@ -90,23 +159,10 @@ pub unsafe fn soil_acceleration(
 ) -> (Vec3, u32) {
     const STRIDE: usize = std::mem::size_of::<SoilMomentumIn>() / 8;
     const _: () = assert!(STRIDE == 14);
-    let s = &v.soil;
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
-    let vi = splat3(&ri.visc_vel);
-    let si = ri.s.map(|e| _mm256_set1_pd(e));
-    let rhoi = _mm256_set1_pd(ri.rho);
-    let h = v.kernel.h;
-    let (vh, eps, half) = (
-        _mm256_set1_pd(h),
-        _mm256_set1_pd(0.01 * h * h),
-        _mm256_set1_pd(0.5),
-    );
-    let (alpha_c, beta) = (
-        _mm256_set1_pd(-s.alpha * s.wave_speed),
-        _mm256_set1_pd(s.beta),
-    );
+    let of = ForceOf::new(v, ri);
     let zero = _mm256_setzero_pd();
     let mut a = [zero; 3];
     let mut pairs = 0;
@@ -115,31 +171,7 @@ pub unsafe fn soil_acceleration(
             continue;
         };
         pairs += q.count;
-        let x = [q.dx, q.dy, q.dz];
-        // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8-13 σ/ρ².
-        let [vjx, vjy, vjz, rhoj] = unsafe { q.fields(3) };
-        let [mass, s0, s1, s2] = unsafe { q.fields(7) };
-        let [_, s3, s4, s5] = unsafe { q.fields(10) };
-        let sjs = [s0, s1, s2, s3, s4, s5];
-        let vx = diff_dot(&vi, [vjx, vjy, vjz], &x);
-        // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`).
-        let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
-        let pi = if _mm256_movemask_pd(viscous) != 0 {
-            let mu = _mm256_div_pd(mul(vh, vx), add(mul(q.r, q.r), eps));
-            let rho_mean = mul(half, add(rhoi, rhoj));
-            let pi = _mm256_div_pd(add(mul(alpha_c, mu), mul(mul(beta, mu), mu)), rho_mean);
-            _mm256_and_pd(pi, viscous)
-        } else {
-            zero
-        };
-        let sj = |k: usize| add(si[k], sjs[k]);
-        let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
-        let (xy, xz, yz) = (sj(3), sj(4), sj(5));
-        let t = [
-            add(add(mul(xx, x[0]), mul(xy, x[1])), mul(xz, x[2])),
-            add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])),
-            add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])),
-        ];
+        let (t, mass) = unsafe { of.pair(&q) };
         let k = _mm256_and_pd(mul(mass, q.f), q.inside);
         for d in 0..3 {
             a[d] = add(a[d], mul(t[d], k));

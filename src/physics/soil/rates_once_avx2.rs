@@ -12,11 +12,12 @@
 //!
 //! The caller runs particle `i` in its block's task (`HalfLists::bounds`), as for water.
 
+use super::rates_avx2::ForceOf;
 use super::rates_packed::{SoilMomentumIn, SoilPass};
 use crate::math::{Real, Vec3};
 use crate::neighbors::verlet_list::INDEX_MASK;
 use crate::neighbors::VerletLists;
-use crate::physics::avx2_quad::{diff_dot, entries, quad, rows_of, splat3, sum, Reach};
+use crate::physics::avx2_quad::{entries, quad, rows_of, sum, Reach};
 use std::arch::x86_64::*;
 
 /// `row += add`, four `f64` at `row`.
@@ -48,26 +49,13 @@ pub unsafe fn soil_acceleration(
 ) -> (Vec3, u32) {
     const STRIDE: usize = std::mem::size_of::<SoilMomentumIn>() / 8;
     const _: () = assert!(STRIDE == 14);
-    let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
-    let s = &v.soil;
+    let (add, mul) = (_mm256_add_pd, _mm256_mul_pd);
     let ri = &rec[i];
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
-    let vi = splat3(&ri.visc_vel);
-    let si = ri.s.map(|e| _mm256_set1_pd(e));
-    let (rhoi, mi) = (_mm256_set1_pd(ri.rho), _mm256_set1_pd(ri.mass));
-    let h = v.kernel.h;
-    let (vh, eps, half, one) = (
-        _mm256_set1_pd(h),
-        _mm256_set1_pd(0.01 * h * h),
-        _mm256_set1_pd(0.5),
-        _mm256_set1_pd(1.0),
-    );
-    let (alpha_c, beta) = (
-        _mm256_set1_pd(-s.alpha * s.wave_speed),
-        _mm256_set1_pd(s.beta),
-    );
+    let of = ForceOf::new(v, ri);
     let zero = _mm256_setzero_pd();
+    let (neg_mi, one) = (_mm256_set1_pd(-ri.mass), _mm256_set1_pd(1.0));
     let mut a = [zero; 3];
     let mut pairs = 0;
     for (list, both) in [(owned, true), (one_sided, false)] {
@@ -77,39 +65,15 @@ pub unsafe fn soil_acceleration(
                 continue;
             };
             pairs += q.count;
-            let x = [q.dx, q.dy, q.dz];
-            // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8-13 σ/ρ².
-            let [vjx, vjy, vjz, rhoj] = unsafe { q.fields(3) };
-            let [mass, s0, s1, s2] = unsafe { q.fields(7) };
-            let [_, s3, s4, s5] = unsafe { q.fields(10) };
-            let sjs = [s0, s1, s2, s3, s4, s5];
-            let vx = diff_dot(&vi, [vjx, vjy, vjz], &x);
-            // Monaghan's Π for approaching pairs (`viscosity::monaghan_pi`).
-            let viscous = _mm256_and_pd(q.inside, _mm256_cmp_pd::<_CMP_LT_OQ>(vx, zero));
-            let pi = if _mm256_movemask_pd(viscous) != 0 {
-                let mu = _mm256_div_pd(mul(vh, vx), add(mul(q.r, q.r), eps));
-                let rho_mean = mul(half, add(rhoi, rhoj));
-                let pi = _mm256_div_pd(add(mul(alpha_c, mu), mul(mul(beta, mu), mu)), rho_mean);
-                _mm256_and_pd(pi, viscous)
-            } else {
-                zero
-            };
-            let sj = |k: usize| add(si[k], sjs[k]);
-            let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
-            let (xy, xz, yz) = (sj(3), sj(4), sj(5));
+            let (t, mass) = unsafe { of.pair(&q) };
             let f = _mm256_and_pd(q.f, q.inside);
-            let g = [
-                mul(add(add(mul(xx, x[0]), mul(xy, x[1])), mul(xz, x[2])), f),
-                mul(add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])), f),
-                mul(add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])), f),
-            ];
+            let g = t.map(|t| mul(t, f));
             for d in 0..3 {
                 a[d] = add(a[d], mul(g[d], mass));
             }
             if !both {
                 continue;
             }
-            let neg_mi = _mm256_sub_pd(zero, mi);
             let rows = rows_of([
                 mul(g[0], neg_mi),
                 mul(g[1], neg_mi),
