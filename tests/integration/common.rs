@@ -1,7 +1,7 @@
 //! Helpers shared by the test modules.
 use sphpms::math::Vec3;
 use sphpms::particles::Kind;
-use sphpms::physics::fluid_rates::MomentumIn;
+use sphpms::physics::fluid_rates::{ContinuityIn, MomentumIn};
 use sphpms::physics::soil::rates_packed::{SoilContinuityIn, SoilMomentumIn};
 use sphpms::physics::Fields;
 use sphpms::solver::Solver;
@@ -38,6 +38,21 @@ pub fn water_momentum_records(s: &Solver) -> Vec<MomentumIn> {
             p_rho2: p.pressure[i] / (p.rho[i] * p.rho[i]),
             sound: eos.sound_speed(p.rho[i]),
             wall: (p.kind[i] == Kind::Wall) as u8 as f64,
+        })
+        .collect()
+}
+
+/// The water continuity pass's records of every particle of `s`.
+pub fn water_continuity_records(s: &Solver) -> Vec<ContinuityIn> {
+    let p = &s.scene.particles;
+    (0..p.len())
+        .map(|i| ContinuityIn {
+            pos: p.pos[i],
+            vel: p.vel[i],
+            mass: p.mass[i],
+            rho: p.rho[i],
+            volume: p.mass[i] / p.rho[i],
+            medium: (p.kind[i] == Kind::Medium) as u8 as f64,
         })
         .collect()
 }

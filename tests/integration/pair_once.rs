@@ -5,7 +5,7 @@
 #![cfg(target_arch = "x86_64")]
 
 use super::common::scenario_path;
-use crate::common::{soil_records, water_momentum_records};
+use crate::common::{soil_records, water_continuity_records, water_momentum_records};
 use sphpms::bench::{build, SceneType};
 use sphpms::math::Vec3;
 use sphpms::neighbors::HalfLists;
@@ -32,16 +32,7 @@ struct Inputs {
 
 fn inputs(s: &Solver, no_slip: bool) -> Inputs {
     let p = &s.scene.particles;
-    let con = (0..p.len())
-        .map(|i| ContinuityIn {
-            pos: p.pos[i],
-            vel: p.vel[i],
-            mass: p.mass[i],
-            rho: p.rho[i],
-            volume: p.mass[i] / p.rho[i],
-            medium: (p.kind[i] == Kind::Medium) as u8 as f64,
-        })
-        .collect();
+    let con = water_continuity_records(s);
     let mut half = HalfLists::default();
     half.update(s.lists(), &p.kind);
     Inputs {

@@ -4,10 +4,10 @@
 //! moving water) after 30 steps, the same with no-slip walls (whose ghost velocities enter the
 //! viscosity), and the bench's periodic water box in its shear flow.
 use super::common::scenario_path;
-use crate::common::water_momentum_records;
+use crate::common::{water_continuity_records, water_momentum_records};
 use sphpms::bench::{self, SceneType};
 use sphpms::particles::Kind;
-use sphpms::physics::fluid_rates::{water_acceleration, water_continuity, ContinuityIn, WaterPass};
+use sphpms::physics::fluid_rates::{water_acceleration, water_continuity, WaterPass};
 use sphpms::physics::fluid_rates_avx2 as avx2;
 use sphpms::physics::gradient_correction_bonet_lok1999::CorrectedPairs;
 use sphpms::scenario;
@@ -20,16 +20,7 @@ use sphpms::solver::Solver;
 fn compare(s: &Solver, no_slip: bool) -> (f64, f64) {
     let p = &s.scene.particles;
     let w = s.scene.water.unwrap();
-    let rec: Vec<ContinuityIn> = (0..p.len())
-        .map(|i| ContinuityIn {
-            pos: p.pos[i],
-            vel: p.vel[i],
-            mass: p.mass[i],
-            rho: p.rho[i],
-            volume: p.mass[i] / p.rho[i],
-            medium: (p.kind[i] == Kind::Medium) as u8 as f64,
-        })
-        .collect();
+    let rec = water_continuity_records(s);
     let mom = water_momentum_records(s);
     let pass = WaterPass {
         kernel: s.scene.kernel,
