@@ -109,6 +109,30 @@ impl SoilPasses {
         scratch: &mut Scratch,
         dt: Real,
     ) {
+        // Without bodies there is no coupling to prepare, and the packed form has neither the
+        // gradient correction nor artificial stress.
+        #[cfg(target_arch = "x86_64")]
+        if let Some(f) = self.once(scene) {
+            let p = &scene.particles;
+            self.pack_momentum(p, &scratch.visc_vel);
+            self.half.update(lists, &p.kind);
+            let pass = self.pass(scene);
+            let rates = (
+                &mut self.partner_acc,
+                &mut scratch.acc[..],
+                &mut scratch.pairs[..],
+            );
+            pair_once::soil_force(
+                f,
+                &pass,
+                &self.momentum_in,
+                lists,
+                &self.half,
+                &p.kind,
+                rates,
+            );
+            return;
+        }
         if self.model.gradient_correction {
             // From every particle's own volume, before the interface bodies' state is swapped
             // in. A wall's matrix is never read (its pairs take the moving particle's).
@@ -151,14 +175,6 @@ impl SoilPasses {
             },
             _ => self.view_of(scene, visc_vel, correction, dt),
         };
-        #[cfg(target_arch = "x86_64")]
-        if let Some(f) = self.once(scene) {
-            self.half.update(lists, &p.kind);
-            let rates = (&mut self.partner_acc, &mut acc[..], &mut pairs[..]);
-            pair_once::soil_force(f, &pass, records, lists, &self.half, &p.kind, rates);
-            coupling.swap_state(&mut scene.particles);
-            return;
-        }
         par_zip2(acc, pairs, |i, a, n| {
             (*a, *n) = if view.f.kind[i] == Kind::Wall {
                 (Vec3::zeros(), 0)

@@ -305,38 +305,13 @@ fn measure(s: &Solver, threads: usize) {
     let n = p.len();
     let x = inputs(s, false);
     let moving = |i: usize| p.kind[i] != Kind::Wall;
-    let (mut two, mut acc, mut pairs) =
-        (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n], vec![0; n]);
-    let mut partner = Vec::new();
-    let (t2, t1) = alternate(
-        || {
-            sphpms::parallel::par_map(&mut two, |i| {
-                if moving(i) {
-                    unsafe { fluid_rates_avx2::water_acceleration(&x.pass, &x.mom, lists, i) }.0
-                } else {
-                    Vec3::zeros()
-                }
-            })
-        },
-        || {
-            let rates = (&mut partner, &mut acc[..], &mut pairs[..]);
-            water_force(x.form, &x.pass, &x.mom, lists, &x.half, &p.kind, rates)
-        },
-    );
-    let diff = (0..n)
-        .filter(|&i| moving(i))
-        .map(|i| (two[i] - acc[i]).norm())
-        .fold(0.0, f64::max);
-    let scale = (0..n)
-        .filter(|&i| moving(i))
-        .map(|i| two[i].norm())
-        .fold(0.0, f64::max);
-    report(
+    let shape = (threads, x.half.bounds().len() - 1, x.half.phases());
+    time_force(
         s,
-        (threads, x.half.bounds().len() - 1, x.half.phases()),
+        shape,
         "force",
-        (t2, t1),
-        diff / scale,
+        |i| unsafe { fluid_rates_avx2::water_acceleration(&x.pass, &x.mom, lists, i) }.0,
+        |rates| water_force(x.form, &x.pass, &x.mom, lists, &x.half, &p.kind, rates),
     );
     let (mut two, mut drho) = (vec![0.0; n], vec![0.0; n]);
     let mut partner = Vec::new();
@@ -357,13 +332,45 @@ fn measure(s: &Solver, threads: usize) {
     );
     let diff = (0..n).map(|i| (two[i] - drho[i]).abs()).fold(0.0, f64::max);
     let scale = two.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    report(
-        s,
-        (threads, x.half.bounds().len() - 1, x.half.phases()),
-        "continuity",
-        (t2, t1),
-        diff / scale,
+    report(s, shape, "continuity", (t2, t1), diff / scale);
+}
+
+/// The force pass's line of [`measure`]: the two-sided pass `two_sided(i)` over the moving
+/// particles in a parallel loop, against the pair-once pass `once(rates)`.
+fn time_force(
+    s: &Solver,
+    shape: (usize, usize, usize),
+    pass: &str,
+    two_sided: impl Fn(usize) -> Vec3 + Sync + Send,
+    mut once: impl FnMut((&mut Vec<[f64; 4]>, &mut [Vec3], &mut [u32])),
+) {
+    let p = &s.scene.particles;
+    let n = p.len();
+    let moving = |i: usize| p.kind[i] != Kind::Wall;
+    let (mut two, mut acc, mut pairs) =
+        (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n], vec![0; n]);
+    let mut partner = Vec::new();
+    let (t2, t1) = alternate(
+        || {
+            sphpms::parallel::par_map(&mut two, |i| {
+                if moving(i) {
+                    two_sided(i)
+                } else {
+                    Vec3::zeros()
+                }
+            })
+        },
+        || once((&mut partner, &mut acc[..], &mut pairs[..])),
     );
+    let diff = (0..n)
+        .filter(|&i| moving(i))
+        .map(|i| (two[i] - acc[i]).norm())
+        .fold(0.0, f64::max);
+    let scale = (0..n)
+        .filter(|&i| moving(i))
+        .map(|i| two[i].norm())
+        .fold(0.0, f64::max);
+    report(s, shape, pass, (t2, t1), diff / scale);
 }
 
 fn report(
@@ -383,43 +390,21 @@ fn report(
     );
 }
 
-/// [`measure`] for the soil passes.
+/// [`measure`] for the soil force pass.
 fn measure_soil(s: &Solver, threads: usize) {
     use sphpms::physics::soil::rates_avx2;
     let (p, lists) = (&s.scene.particles, s.lists());
-    let n = p.len();
     let (mom, _) = soil_records(s);
     let pass = soil_pass(s);
     let mut half = HalfLists::default();
     half.update(lists, &p.kind);
     let form = PairPasses::detect(&s.scene.kernel);
-    let moving = |i: usize| p.kind[i] != Kind::Wall;
     let shape = (threads, half.bounds().len() - 1, half.phases());
-    let (mut two, mut acc, mut pairs) =
-        (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n], vec![0; n]);
-    let mut partner = Vec::new();
-    let (t2, t1) = alternate(
-        || {
-            sphpms::parallel::par_map(&mut two, |i| {
-                if moving(i) {
-                    unsafe { rates_avx2::soil_acceleration(&pass, &mom, lists, i) }.0
-                } else {
-                    Vec3::zeros()
-                }
-            })
-        },
-        || {
-            let out = (&mut partner, &mut acc[..], &mut pairs[..]);
-            soil_force(form, &pass, &mom, lists, &half, &p.kind, out)
-        },
+    time_force(
+        s,
+        shape,
+        "soil force",
+        |i| unsafe { rates_avx2::soil_acceleration(&pass, &mom, lists, i) }.0,
+        |rates| soil_force(form, &pass, &mom, lists, &half, &p.kind, rates),
     );
-    let diff = (0..n)
-        .filter(|&i| moving(i))
-        .map(|i| (two[i] - acc[i]).norm())
-        .fold(0.0, f64::max);
-    let scale = (0..n)
-        .filter(|&i| moving(i))
-        .map(|i| two[i].norm())
-        .fold(0.0, f64::max);
-    report(s, shape, "soil force", (t2, t1), diff / scale);
 }
