@@ -42,9 +42,9 @@ pub struct Timing {
     pub simulated_s: f64,
     pub wall_s_per_simulated_s: f64,
     pub threads: usize,
-    /// The form of the pair passes: `"avx2"`, `"avx2 pair-once"`, `"avx2, pair-once force"`,
-    /// `"avx2 continuity, scalar force"` or `"scalar"` (`Solver::pair_passes`; the forms
-    /// differ by round-off). Empty in older summaries.
+    /// The form of the pair passes: `"avx2"`, `"avx2 pair-once"`, `"avx2, pair-once force"`
+    /// or `"scalar"` (`Solver::pair_passes`; the forms differ by round-off). Empty in older
+    /// summaries; summaries of earlier code may also say `"avx2 continuity, scalar force"`.
     #[serde(default)]
     pub pair_passes: String,
 }

@@ -75,6 +75,24 @@ impl Quad {
     }
 }
 
+/// Fields `first .. first + 4` of the records that the list entries `e` name in a second
+/// array (`base`, `stride` `f64` each), each as the four lanes: what a pass reads besides the
+/// quad's own records.
+///
+/// # Safety
+/// The entries index records of `base`, each holding four `f64` from `first` on.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub unsafe fn fields_at(
+    e: &[u32; 4],
+    base: *const f64,
+    stride: usize,
+    first: usize,
+) -> [__m256d; 4] {
+    let rows = e.map(|e| unsafe { base.add((e & INDEX_MASK) as usize * stride) });
+    unsafe { transposed(&rows, first) }
+}
+
 /// The four `f64` at `first` of each of the four `rows`, transposed: element `k` holds field
 /// `first + k` of the four rows.
 ///
@@ -234,4 +252,25 @@ pub fn diff_dot(a: &[__m256d; 3], b: [__m256d; 3], x: &[__m256d; 3]) -> __m256d 
         ),
         _mm256_mul_pd(_mm256_sub_pd(a[2], b[2]), x[2]),
     )
+}
+
+/// The symmetric matrix `[xx, yy, zz, xy, xz, yz]` times `x`, each row summed as
+/// `(a + b) + c` like the scalar passes.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub fn sym_times([xx, yy, zz, xy, xz, yz]: [__m256d; 6], x: [__m256d; 3]) -> [__m256d; 3] {
+    [
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(xx, x[0]), _mm256_mul_pd(xy, x[1])),
+            _mm256_mul_pd(xz, x[2]),
+        ),
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(xy, x[0]), _mm256_mul_pd(yy, x[1])),
+            _mm256_mul_pd(yz, x[2]),
+        ),
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(xz, x[0]), _mm256_mul_pd(yz, x[1])),
+            _mm256_mul_pd(zz, x[2]),
+        ),
+    ]
 }

@@ -5,8 +5,8 @@
 //! instead of branches, and each particle's sums run in four lanes added at the end. The same
 //! equations as the scalar passes, summed in another order: equal to round-off (the test `simd`
 //! compares them particle by particle). The solver uses them when the CPU has AVX2 and the
-//! kernel is the cubic spline (`pair_passes::PairPasses`; the force pass only without the
-//! gradient correction), on every thread alike, so results stay the same on any number of
+//! kernel is the cubic spline (`pair_passes::PairPasses`), on every thread alike, so results
+//! stay the same on any number of
 //! threads (but differ by round-off from a machine without AVX2).
 //!
 //! Why: four pairs take one vector instruction where the scalar passes take four, and the
@@ -14,6 +14,8 @@
 
 use super::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
 use super::fluid_rates::{ContinuityIn, MomentumIn, WaterPass};
+use super::gradient_correction_avx2::corrected_direction;
+use super::gradient_correction_bonet_lok1999::PairCorrection;
 use crate::math::{Real, Vec3};
 use crate::neighbors::VerletLists;
 use crate::physics::models::Diffusion;
@@ -128,15 +130,18 @@ pub unsafe fn water_continuity(
     sum(acc) + w.delta * v.kernel.h * w.eos.c0 * sum(accd)
 }
 
-/// [`super::fluid_rates::water_acceleration`] of particle `i` over Verlet lists without the
-/// gradient correction, four neighbours at a time (module doc).
+/// [`super::fluid_rates::water_acceleration`] of particle `i` over Verlet lists, four
+/// neighbours at a time (module doc); with the gradient correction on every pair if
+/// `corrected` holds the particles' records (`CorrectedPairs::All`).
 ///
 /// # Safety
-/// As [`water_continuity`], for `MomentumIn` (11 `f64`, `repr(C)`).
+/// As [`water_continuity`], for `MomentumIn` (11 `f64`, `repr(C)`), and `corrected` as long
+/// as `rec`.
 #[target_feature(enable = "avx2")]
 pub unsafe fn water_acceleration(
     v: &WaterPass,
     rec: &[MomentumIn],
+    corrected: Option<&[PairCorrection]>,
     lists: &VerletLists,
     i: usize,
 ) -> (Vec3, u32) {
@@ -161,10 +166,15 @@ pub unsafe fn water_acceleration(
     let (alpha, beta) = (_mm256_set1_pd(w.alpha), _mm256_set1_pd(w.beta));
     let zero = _mm256_setzero_pd();
     let ghosts = v.wall_ghosts;
+    let correction = corrected.map(|l| {
+        debug_assert_eq!(l.len(), rec.len());
+        (l.as_ptr() as *const f64, l[i].l.map(|e| _mm256_set1_pd(e)))
+    });
     let (mut ax, mut ay, mut az) = (zero, zero, zero);
     let mut pairs = 0;
     for chunk in lists.list(i).chunks(4) {
-        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
+        let e = entries(chunk, i);
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &e, chunk.len()) }) else {
             continue;
         };
         pairs += q.count;
@@ -196,11 +206,15 @@ pub unsafe fn water_acceleration(
             );
             coef = _mm256_add_pd(coef, _mm256_and_pd(pi, viscous));
         }
-        // a_i -= ∇_i W_ij m_j coef, ∇_i W_ij = x_ij F.
+        // a_i -= ∇_i W_ij m_j coef, ∇_i W_ij = x_ij F (corrected: c_j (L_i + L_j) x_ij F).
+        let [gx, gy, gz] = match &correction {
+            None => [q.dx, q.dy, q.dz],
+            Some((corr, li)) => unsafe { corrected_direction(&q, *corr, &e, li) },
+        };
         let k = _mm256_and_pd(_mm256_mul_pd(massj, coef), q.inside);
-        ax = _mm256_sub_pd(ax, _mm256_mul_pd(_mm256_mul_pd(q.dx, q.f), k));
-        ay = _mm256_sub_pd(ay, _mm256_mul_pd(_mm256_mul_pd(q.dy, q.f), k));
-        az = _mm256_sub_pd(az, _mm256_mul_pd(_mm256_mul_pd(q.dz, q.f), k));
+        ax = _mm256_sub_pd(ax, _mm256_mul_pd(_mm256_mul_pd(gx, q.f), k));
+        ay = _mm256_sub_pd(ay, _mm256_mul_pd(_mm256_mul_pd(gy, q.f), k));
+        az = _mm256_sub_pd(az, _mm256_mul_pd(_mm256_mul_pd(gz, q.f), k));
     }
     (Vec3::new(sum(ax), sum(ay), sum(az)) + v.gravity, pairs)
 }

@@ -71,6 +71,12 @@ pub fn correction_matrix<T: Located>(
         let c = -volume(j) * kernel.dw_dr_over_r(r);
         m += (xij * c) * xij.transpose();
     });
+    correction_of_moment(m)
+}
+
+/// `L_i` from the moment matrix `M_i = Σ_j V_j (x_j - x_i) ⊗ ∇_i W_ij`: its inverse, faded
+/// out towards the identity as `det M_i` falls (module doc).
+pub fn correction_of_moment(mut m: Mat3) -> Mat3 {
     // A plane scene has no neighbour off z = 0: its moment along z is empty, and the plane's
     // 2×2 matrix is inverted with a unit z entry.
     if m[(2, 2)] == 0.0 {
@@ -83,3 +89,63 @@ pub fn correction_matrix<T: Located>(
         _ => Mat3::identity(),
     }
 }
+
+/// What a packed momentum pass with the correction on every pair reads of a particle `j`:
+/// the pair `(i, j)` takes the matrix `c_j (L_i + L_j)`, which is `½ (L_i + L_j)` for a moving
+/// `j` (`c_j = ½`) and `L_i` for a wall (`c_j = 1`, `L_j = 0`), as
+/// [`CorrectedPairs::gradient`] of `CorrectedPairs::All`. `L` is symmetric (the inverse of a
+/// sum of `x ⊗ x`, faded towards `I`), so it is kept as its upper triangle.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
+pub struct PairCorrection {
+    /// `L` as `[xx, yy, zz, xy, xz, yz]`.
+    pub l: [Real; 6],
+    pub c: Real,
+    /// Makes the record 8 `f64` (one cache line), read as two loads of four.
+    pub pad: Real,
+}
+
+impl PairCorrection {
+    /// The record of a particle with matrix `l` (never read for a wall, which gets `L = 0`).
+    pub fn new(l: &Mat3, wall: bool) -> Self {
+        if wall {
+            return Self {
+                c: 1.0,
+                ..Self::default()
+            };
+        }
+        Self {
+            l: [
+                l[(0, 0)],
+                l[(1, 1)],
+                l[(2, 2)],
+                l[(0, 1)],
+                l[(0, 2)],
+                l[(1, 2)],
+            ],
+            c: 0.5,
+            pad: 0.0,
+        }
+    }
+
+    /// `c_j (L_i + L_j) x` for this record as `j` and `li` as `i`.
+    #[inline]
+    pub fn gradient(&self, li: &PairCorrection, x: &Vec3) -> Vec3 {
+        let g: [Real; 6] = std::array::from_fn(|k| self.c * (li.l[k] + self.l[k]));
+        Vec3::new(
+            g[0] * x.x + g[3] * x.y + g[4] * x.z,
+            g[3] * x.x + g[1] * x.y + g[5] * x.z,
+            g[4] * x.x + g[5] * x.y + g[2] * x.z,
+        )
+    }
+}
+
+/// What a correction matrix's pass reads of a neighbour: its position and volume `m/ρ`.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
+pub struct VolumeIn {
+    pub pos: Vec3,
+    pub volume: Real,
+}
+
+crate::located_by_pos!(VolumeIn);

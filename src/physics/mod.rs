@@ -9,6 +9,8 @@ pub mod fluid_rates;
 pub mod fluid_rates_avx2;
 #[cfg(target_arch = "x86_64")]
 pub mod fluid_rates_once_avx2;
+#[cfg(target_arch = "x86_64")]
+pub mod gradient_correction_avx2;
 pub mod gradient_correction_bonet_lok1999;
 pub mod models;
 pub mod pair_passes;

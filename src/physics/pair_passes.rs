@@ -3,6 +3,9 @@
 use super::fluid_rates::{
     water_acceleration, water_continuity, ContinuityIn, MomentumIn, WaterPass,
 };
+use super::gradient_correction_bonet_lok1999::{
+    correction_matrix, CorrectedPairs, PairCorrection, VolumeIn,
+};
 use super::soil::rates_packed::{
     soil_acceleration_packed, soil_continuity_packed, SoilContinuityIn, SoilMomentumIn, SoilPass,
 };
@@ -32,12 +35,12 @@ impl PairPasses {
     }
 
     /// Which form the continuity and force passes run (`"avx2"` or `"scalar"`), for the run's
-    /// summary; `corrected`: the force pass applies the gradient correction (scalar only).
-    pub fn name(&self, corrected: bool) -> &'static str {
-        match (self.avx2, corrected) {
-            (false, _) => "scalar",
-            (true, false) => "avx2",
-            (true, true) => "avx2 continuity, scalar force",
+    /// summary.
+    pub fn name(&self) -> &'static str {
+        if self.avx2 {
+            "avx2"
+        } else {
+            "scalar"
         }
     }
 
@@ -59,21 +62,29 @@ impl PairPasses {
         water_continuity(v, rec, lists, i)
     }
 
-    /// [`water_acceleration`] of particle `i`. The AVX2 form has no gradient correction: a
-    /// force pass with the correction runs on the scalar form (`PairPasses::default()`).
+    /// [`water_acceleration`] of particle `i`. With the gradient correction on every pair
+    /// (`v.correction` is `CorrectedPairs::All`), `corrected` holds every particle's record
+    /// of the same matrices, which the AVX2 form reads.
     #[inline]
     pub fn acceleration(
         &self,
         v: &WaterPass,
         rec: &[MomentumIn],
+        corrected: Option<&[PairCorrection]>,
         lists: &VerletLists,
         i: usize,
     ) -> (Vec3, u32) {
+        assert!(corrected.is_none_or(|l| l.len() == rec.len()));
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
-            debug_assert!(v.correction.is_none());
-            // SAFETY: as in `continuity`.
-            return unsafe { super::fluid_rates_avx2::water_acceleration(v, rec, lists, i) };
+            debug_assert_eq!(
+                corrected.is_some(),
+                matches!(v.correction, CorrectedPairs::All(_))
+            );
+            // SAFETY: as in `continuity`; `corrected` is as long as `rec`.
+            return unsafe {
+                super::fluid_rates_avx2::water_acceleration(v, rec, corrected, lists, i)
+            };
         }
         water_acceleration(v, rec, lists, i)
     }
@@ -159,20 +170,45 @@ impl PairPasses {
         soil_continuity_packed(v, rec, lists, i)
     }
 
-    /// [`soil_acceleration_packed`] of particle `i`.
+    /// [`soil_acceleration_packed`] of particle `i`, with the gradient correction on every
+    /// pair if `corrected` holds every particle's record.
     #[inline]
     pub fn soil_acceleration(
         &self,
         v: &SoilPass,
         rec: &[SoilMomentumIn],
+        corrected: Option<&[PairCorrection]>,
         lists: &VerletLists,
         i: usize,
     ) -> (Vec3, u32) {
+        assert!(corrected.is_none_or(|l| l.len() == rec.len()));
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
-            // SAFETY: as in `continuity`.
-            return unsafe { super::soil::rates_avx2::soil_acceleration(v, rec, lists, i) };
+            // SAFETY: as in `continuity`; `corrected` is as long as `rec`.
+            return unsafe {
+                super::soil::rates_avx2::soil_acceleration(v, rec, corrected, lists, i)
+            };
         }
-        soil_acceleration_packed(v, rec, lists, i)
+        soil_acceleration_packed(v, rec, corrected, lists, i)
+    }
+
+    /// The Bonet & Lok matrix `L_i` of particle `i` ([`correction_matrix`]) from the records'
+    /// positions and volumes.
+    #[inline]
+    pub fn correction_matrix(
+        &self,
+        kernel: &Kernel,
+        rec: &[VolumeIn],
+        lists: &VerletLists,
+        i: usize,
+    ) -> Mat3 {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: as in `continuity` (`avx2` implies the cubic spline).
+            return unsafe {
+                super::gradient_correction_avx2::correction_matrix(kernel, rec, lists, i)
+            };
+        }
+        correction_matrix(kernel, rec, |j| rec[j].volume, lists, i)
     }
 }

@@ -360,8 +360,8 @@ impl Solver {
 
     /// The form the pair passes run in, for the run's summary: `"avx2"` or `"scalar"`, chosen
     /// by the CPU and the kernel (`"avx2 pair-once"` for water and `"avx2, pair-once force"`
-    /// for soil in a scene without bodies); water's force pass with the gradient correction and
-    /// soil's passes with artificial stress, Coulomb walls or the gradient correction are scalar.
+    /// for soil in a scene without bodies and without the gradient correction); soil's passes
+    /// with artificial stress or Coulomb walls are scalar.
     pub fn pair_passes(&self) -> &'static str {
         self.pipeline.form_name(&self.scene)
     }

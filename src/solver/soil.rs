@@ -12,7 +12,9 @@ use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2, par_zip3};
 use crate::particles::{Kind, Particles};
-use crate::physics::gradient_correction_bonet_lok1999::{correction_matrix, CorrectedPairs};
+use crate::physics::gradient_correction_bonet_lok1999::{
+    correction_matrix, CorrectedPairs, PairCorrection, VolumeIn,
+};
 use crate::physics::models::SoilModel;
 use crate::physics::pair_passes::PairPasses;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
@@ -45,13 +47,17 @@ pub(in crate::solver) struct SoilPasses {
     /// `once`).
     half: HalfLists,
     partner_acc: Vec<[Real; 4]>,
+    /// The packed form's records for the gradient correction on every pair: the positions
+    /// and volumes its matrices are summed from, and each particle's matrix for the pairs.
+    volumes: Vec<VolumeIn>,
+    corrections: Vec<PairCorrection>,
 }
 
 impl SoilPasses {
     /// The packed form, unless the model uses what only the reference form has (artificial
-    /// stress, the gradient correction) or the walls are Coulomb walls.
+    /// stress) or the walls are Coulomb walls.
     pub fn new(model: SoilModel, form: PairPasses, coulomb: bool) -> Self {
-        let reference = model.art_epsilon > 0.0 || model.gradient_correction || coulomb;
+        let reference = model.art_epsilon > 0.0 || coulomb;
         let form = if reference {
             SoilForm::Reference
         } else {
@@ -66,6 +72,8 @@ impl SoilPasses {
             art: Vec::new(),
             half: HalfLists::default(),
             partner_acc: Vec::new(),
+            volumes: Vec::new(),
+            corrections: Vec::new(),
         }
     }
 
@@ -80,11 +88,16 @@ impl SoilPasses {
         };
     }
 
-    /// The packed form's AVX2 passes, if the force pass runs pair-once: in a scene without
-    /// bodies (whose couplings take some pairs out of the medium's passes).
+    /// The packed form's AVX2 passes, if the force pass runs pair-once: without the gradient
+    /// correction, in a scene without bodies (whose couplings take some pairs out of the
+    /// medium's passes).
     fn once(&self, scene: &Scene) -> Option<PairPasses> {
         match self.form {
-            SoilForm::Packed(f) if f.pair_once() && scene.bodies.is_empty() => Some(f),
+            SoilForm::Packed(f)
+                if f.pair_once() && !self.model.gradient_correction && scene.bodies.is_empty() =>
+            {
+                Some(f)
+            }
             _ => None,
         }
     }
@@ -93,7 +106,7 @@ impl SoilPasses {
     pub fn form_name(&self, scene: &Scene) -> &'static str {
         match self.form {
             _ if self.once(scene).is_some() => "avx2, pair-once force",
-            SoilForm::Packed(f) => f.name(false),
+            SoilForm::Packed(f) => f.name(),
             SoilForm::Reference => "scalar",
         }
     }
@@ -136,7 +149,10 @@ impl SoilPasses {
         if self.model.gradient_correction {
             // From every particle's own volume, before the interface bodies' state is swapped
             // in. A wall's matrix is never read (its pairs take the moving particle's).
-            correction_matrices(scene, lists, &mut scratch.correction);
+            match self.form {
+                SoilForm::Packed(f) => self.pair_corrections(f, scene, lists, scratch),
+                SoilForm::Reference => correction_matrices(scene, lists, &mut scratch.correction),
+            }
         }
         if self.model.art_epsilon > 0.0 {
             self.artificial_stresses(&scene.particles);
@@ -167,6 +183,10 @@ impl SoilPasses {
         } = scratch;
         let view = self.view_of(scene, visc_vel, correction, dt);
         let (form, records, pass) = (self.form, &self.momentum_in, self.pass(scene));
+        let corrected = self
+            .model
+            .gradient_correction
+            .then_some(&self.corrections[..]);
         let (p, coupling_ref) = (&scene.particles, &*coupling);
         let body_view = match view.correction {
             CorrectedPairs::None => SoilView {
@@ -184,12 +204,44 @@ impl SoilPasses {
                 soil_acceleration(&body_view, lists, i)
             } else {
                 match form {
-                    SoilForm::Packed(f) => f.soil_acceleration(&pass, records, lists, i),
+                    SoilForm::Packed(f) => f.soil_acceleration(&pass, records, corrected, lists, i),
                     SoilForm::Reference => soil_acceleration(&view, lists, i),
                 }
             };
         });
         coupling.swap_state(&mut scene.particles);
+    }
+
+    /// The packed form's Bonet & Lok matrices into `scratch.correction` (the identity for
+    /// walls, as `correction_matrices`), and their records for the force pass.
+    fn pair_corrections(
+        &mut self,
+        form: PairPasses,
+        scene: &Scene,
+        lists: &VerletLists,
+        scratch: &mut Scratch,
+    ) {
+        let p = &scene.particles;
+        let (pos, mass, rho, kind) = (&p.pos, &p.mass, &p.rho, &p.kind);
+        self.volumes.resize(p.len(), VolumeIn::default());
+        par_map(&mut self.volumes, |i| VolumeIn {
+            pos: pos[i],
+            volume: mass[i] / rho[i],
+        });
+        let (volumes, kernel) = (&self.volumes, &scene.kernel);
+        scratch.correction.resize(p.len(), Mat3::identity());
+        par_map(&mut scratch.correction, |i| {
+            if kind[i] == Kind::Wall {
+                Mat3::identity()
+            } else {
+                form.correction_matrix(kernel, volumes, lists, i)
+            }
+        });
+        let matrix = &scratch.correction;
+        self.corrections.resize(p.len(), PairCorrection::default());
+        par_map(&mut self.corrections, |i| {
+            PairCorrection::new(&matrix[i], kind[i] == Kind::Wall)
+        });
     }
 
     fn artificial_stresses(&mut self, p: &Particles) {

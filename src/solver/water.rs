@@ -11,7 +11,7 @@ use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2};
 use crate::particles::{Kind, Particles};
 use crate::physics::fluid_rates::{water_acceleration, ContinuityIn, MomentumIn, WaterPass};
-use crate::physics::gradient_correction_bonet_lok1999::{correction_matrix, CorrectedPairs};
+use crate::physics::gradient_correction_bonet_lok1999::{CorrectedPairs, PairCorrection, VolumeIn};
 use crate::physics::models::WaterModel;
 use crate::physics::pair_passes::PairPasses;
 use crate::scenario::schema::Slip;
@@ -20,51 +20,49 @@ use crate::scenario::Scene;
 /// Water's passes: the model, the forms, and the records they read.
 pub(in crate::solver) struct WaterPasses {
     pub model: WaterModel,
-    /// The force pass's form: scalar with the gradient correction (which only the scalar form
-    /// has), else the CPU's.
-    force_form: PairPasses,
-    continuity_form: PairPasses,
+    /// The passes' form (the CPU's).
+    form: PairPasses,
     momentum_in: Vec<MomentumIn>,
     continuity_in: Vec<ContinuityIn>,
     /// The pair-once passes' pairs and the partners' sums (scenes without bodies, `once`).
     half: HalfLists,
     partner_acc: Vec<[Real; 4]>,
     partner_drho: Vec<Real>,
+    /// The gradient correction's records: the positions and volumes its matrices are summed
+    /// from, and each particle's matrix for the force pass's pairs.
+    volumes: Vec<VolumeIn>,
+    corrections: Vec<PairCorrection>,
 }
 
 impl WaterPasses {
     pub fn new(model: WaterModel, form: PairPasses) -> Self {
         Self {
             model,
-            force_form: if model.gradient_correction {
-                PairPasses::default()
-            } else {
-                form
-            },
-            continuity_form: form,
+            form,
             momentum_in: Vec::new(),
             continuity_in: Vec::new(),
             half: HalfLists::default(),
             partner_acc: Vec::new(),
             partner_drho: Vec::new(),
+            volumes: Vec::new(),
+            corrections: Vec::new(),
         }
     }
 
-    /// `"avx2 pair-once"`, `"avx2"`, `"scalar"` or `"avx2 continuity, scalar force"`.
+    /// `"avx2 pair-once"`, `"avx2"` or `"scalar"`.
     pub fn form_name(&self, scene: &Scene) -> &'static str {
-        if self.once(self.continuity_form, scene) {
+        if self.once(scene) {
             "avx2 pair-once"
         } else {
-            self.continuity_form.name(self.model.gradient_correction)
+            self.form.name()
         }
     }
 
-    /// Whether the force (`force`) or the continuity pass runs pair-once: the AVX2 form,
-    /// without the gradient correction, in a scene without bodies (whose couplings take some
-    /// pairs out of the medium's passes).
-    fn once(&self, form: PairPasses, scene: &Scene) -> bool {
+    /// Whether the passes run pair-once: the AVX2 form, without the gradient correction, in a
+    /// scene without bodies (whose couplings take some pairs out of the medium's passes).
+    fn once(&self, scene: &Scene) -> bool {
         cfg!(target_arch = "x86_64")
-            && form.pair_once()
+            && self.form.pair_once()
             && !self.model.gradient_correction
             && scene.bodies.is_empty()
     }
@@ -111,14 +109,18 @@ impl WaterPasses {
         } = scratch;
         let pass = self.pass(scene, correction);
         #[cfg(target_arch = "x86_64")]
-        if self.once(self.force_form, scene) {
-            let (records, form) = (&self.momentum_in, self.force_form);
+        if self.once(scene) {
+            let (records, form) = (&self.momentum_in, self.form);
             self.half.update(lists, &p.kind);
             let rates = (&mut self.partner_acc, &mut acc[..], &mut pairs[..]);
             return pair_once::water_force(form, &pass, records, lists, &self.half, &p.kind, rates);
         }
         coupling.water_own_pairs(&pass, &mut self.momentum_in, lists, p, &self.model.eos);
-        let (records, form, kind) = (&self.momentum_in, self.force_form, &p.kind);
+        let (records, form, kind) = (&self.momentum_in, self.form, &p.kind);
+        let corrected = self
+            .model
+            .gradient_correction
+            .then_some(&self.corrections[..]);
         let coupling = &*coupling;
         let body_pass = match pass.correction {
             CorrectedPairs::None => WaterPass {
@@ -135,7 +137,7 @@ impl WaterPasses {
             } else if coupling.near_body(i) {
                 water_acceleration(&body_pass, records, lists, i)
             } else {
-                form.acceleration(&pass, records, lists, i)
+                form.acceleration(&pass, records, corrected, lists, i)
             };
         });
     }
@@ -161,18 +163,28 @@ impl WaterPasses {
     }
 
     /// Bonet & Lok (1999) matrices of every moving particle, from the records' volumes (walls
-    /// keep the identity).
-    fn correction_matrices(&self, scene: &Scene, lists: &VerletLists, scratch: &mut Scratch) {
+    /// keep the identity), and their records for the force pass's pairs.
+    fn correction_matrices(&mut self, scene: &Scene, lists: &VerletLists, scratch: &mut Scratch) {
+        let records = &self.momentum_in;
+        self.volumes.resize(records.len(), VolumeIn::default());
+        par_map(&mut self.volumes, |i| VolumeIn {
+            pos: records[i].pos,
+            volume: records[i].mass / records[i].rho,
+        });
         let mut corr = std::mem::take(&mut scratch.correction);
         corr.resize(scratch.acc.len(), Mat3::identity());
-        let (kernel, records) = (&scene.kernel, &self.momentum_in);
+        let (kernel, volumes, form) = (&scene.kernel, &self.volumes, self.form);
         par_map(&mut corr, |i| {
             if records[i].wall == 0.0 {
-                let volume = |j: usize| records[j].mass / records[j].rho;
-                correction_matrix(kernel, records, volume, lists, i)
+                form.correction_matrix(kernel, volumes, lists, i)
             } else {
                 Mat3::identity()
             }
+        });
+        self.corrections
+            .resize(records.len(), PairCorrection::default());
+        par_map(&mut self.corrections, |i| {
+            PairCorrection::new(&corr[i], records[i].wall > 0.0)
         });
         scratch.correction = corr;
     }
@@ -192,15 +204,15 @@ impl WaterPasses {
         });
         let pass = self.pass(scene, &scratch.correction);
         #[cfg(target_arch = "x86_64")]
-        if self.once(self.continuity_form, scene) {
-            let (records, form) = (&self.continuity_in, self.continuity_form);
+        if self.once(scene) {
+            let (records, form) = (&self.continuity_in, self.form);
             self.half.update(lists, kind);
             let rates = (&mut self.partner_drho, &mut scratch.drho[..]);
             return pair_once::water_continuity(
                 form, &pass, records, lists, &self.half, kind, rates,
             );
         }
-        let (records, form) = (&self.continuity_in, self.continuity_form);
+        let (records, form) = (&self.continuity_in, self.form);
         par_map(&mut scratch.drho, |i| {
             if !kind[i].moves() {
                 0.0

@@ -434,7 +434,7 @@ fn measure_mixed_precision_pair_passes() {
             &moving,
             p.len(),
             |i| {
-                let a = unsafe { water_acceleration(&pass, &rec64, lists, i) }.0 - gravity;
+                let a = unsafe { water_acceleration(&pass, &rec64, None, lists, i) }.0 - gravity;
                 [a.x, a.y, a.z]
             },
             |i| unsafe { water_acceleration_f32(&pass, &rec32, lists, i) }.0,
@@ -486,7 +486,7 @@ fn measure_mixed_precision_pair_passes() {
             &moving,
             n,
             |i| {
-                let a = unsafe { soil_acceleration(&pass, &m64, lists, i) }.0 - gravity;
+                let a = unsafe { soil_acceleration(&pass, &m64, None, lists, i) }.0 - gravity;
                 [a.x, a.y, a.z]
             },
             |i| unsafe { soil_acceleration_f32(&pass, &m32, lists, i) }.0,

@@ -173,7 +173,7 @@ fn the_soil_pair_once_force_pass_gives_the_packed_two_sided_rates() {
         let pass = soil_pass(&s);
         let (mut worst, mut scale) = (0.0f64, 0.0f64);
         for i in (0..p.len()).filter(|&i| p.kind[i] != Kind::Wall) {
-            let (a, n) = soil_acceleration_packed(&pass, &mom, lists, i);
+            let (a, n) = soil_acceleration_packed(&pass, &mom, None, lists, i);
             let name = kind.name();
             assert_eq!(n, pairs[i], "{name}, particle {i}: pairs in the support");
             worst = worst.max((a - acc[i]).norm());
@@ -310,7 +310,7 @@ fn measure(s: &Solver, threads: usize) {
         s,
         shape,
         "force",
-        |i| unsafe { fluid_rates_avx2::water_acceleration(&x.pass, &x.mom, lists, i) }.0,
+        |i| unsafe { fluid_rates_avx2::water_acceleration(&x.pass, &x.mom, None, lists, i) }.0,
         |rates| water_force(x.form, &x.pass, &x.mom, lists, &x.half, &p.kind, rates),
     );
     let (mut two, mut drho) = (vec![0.0; n], vec![0.0; n]);
@@ -404,7 +404,7 @@ fn measure_soil(s: &Solver, threads: usize) {
         s,
         shape,
         "soil force",
-        |i| unsafe { rates_avx2::soil_acceleration(&pass, &mom, lists, i) }.0,
+        |i| unsafe { rates_avx2::soil_acceleration(&pass, &mom, None, lists, i) }.0,
         |rates| soil_force(form, &pass, &mom, lists, &half, &p.kind, rates),
     );
 }

@@ -8,7 +8,9 @@
 use super::rates_packed::{SoilContinuityIn, SoilMomentumIn, SoilPass};
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::VerletLists;
-use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, Quad, Reach};
+use crate::physics::avx2_quad::{diff_dot, entries, quad, splat3, sum, sym_times, Quad, Reach};
+use crate::physics::gradient_correction_avx2::corrected_direction;
+use crate::physics::gradient_correction_bonet_lok1999::PairCorrection;
 use std::arch::x86_64::*;
 
 #[inline]
@@ -114,6 +116,16 @@ impl ForceOf {
     #[inline]
     #[target_feature(enable = "avx2")]
     pub(crate) unsafe fn pair(&self, q: &Quad) -> ([__m256d; 3], __m256d) {
+        unsafe { self.pair_along(q, [q.dx, q.dy, q.dz]) }
+    }
+
+    /// [`ForceOf::pair`] with `(S_ij − Π_ij) g` for the direction `g` (the corrected `x_ij`).
+    ///
+    /// # Safety
+    /// As [`ForceOf::pair`].
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn pair_along(&self, q: &Quad, g: [__m256d; 3]) -> ([__m256d; 3], __m256d) {
         let x = [q.dx, q.dy, q.dz];
         let zero = _mm256_setzero_pd();
         // Fields 3-5 the velocity, 6 ρ, 7 the mass, 8-13 σ/ρ².
@@ -137,23 +149,21 @@ impl ForceOf {
         let sj = |k: usize| add(self.si[k], sjs[k]);
         let (xx, yy, zz) = (sub(sj(0), pi), sub(sj(1), pi), sub(sj(2), pi));
         let (xy, xz, yz) = (sj(3), sj(4), sj(5));
-        let t = [
-            add(add(mul(xx, x[0]), mul(xy, x[1])), mul(xz, x[2])),
-            add(add(mul(xy, x[0]), mul(yy, x[1])), mul(yz, x[2])),
-            add(add(mul(xz, x[0]), mul(yz, x[1])), mul(zz, x[2])),
-        ];
-        (t, mass)
+        (sym_times([xx, yy, zz, xy, xz, yz], g), mass)
     }
 }
 
-/// [`super::rates_packed::soil_acceleration_packed`] of particle `i` over Verlet lists.
+/// [`super::rates_packed::soil_acceleration_packed`] of particle `i` over Verlet lists,
+/// with the gradient correction on every pair if `corrected` holds the particles' records.
 ///
 /// # Safety
-/// As [`soil_continuity`], for `SoilMomentumIn` (14 `f64`, `repr(C)`).
+/// As [`soil_continuity`], for `SoilMomentumIn` (14 `f64`, `repr(C)`), and `corrected` as
+/// long as `rec`.
 #[target_feature(enable = "avx2")]
 pub unsafe fn soil_acceleration(
     v: &SoilPass,
     rec: &[SoilMomentumIn],
+    corrected: Option<&[PairCorrection]>,
     lists: &VerletLists,
     i: usize,
 ) -> (Vec3, u32) {
@@ -163,15 +173,25 @@ pub unsafe fn soil_acceleration(
     let c = Reach::new(&v.kernel, lists, &ri.pos);
     let base = rec.as_ptr() as *const f64;
     let of = ForceOf::new(v, ri);
+    let correction = corrected.map(|l| {
+        debug_assert_eq!(l.len(), rec.len());
+        (l.as_ptr() as *const f64, l[i].l.map(|e| _mm256_set1_pd(e)))
+    });
     let zero = _mm256_setzero_pd();
     let mut a = [zero; 3];
     let mut pairs = 0;
     for chunk in lists.list(i).chunks(4) {
-        let Some(q) = (unsafe { quad(&c, base, STRIDE, &entries(chunk, i), chunk.len()) }) else {
+        let e = entries(chunk, i);
+        let Some(q) = (unsafe { quad(&c, base, STRIDE, &e, chunk.len()) }) else {
             continue;
         };
         pairs += q.count;
-        let (t, mass) = unsafe { of.pair(&q) };
+        let (t, mass) = match &correction {
+            None => unsafe { of.pair(&q) },
+            Some((corr, li)) => unsafe {
+                of.pair_along(&q, corrected_direction(&q, *corr, &e, li))
+            },
+        };
         let k = _mm256_and_pd(mul(mass, q.f), q.inside);
         for d in 0..3 {
             a[d] = add(a[d], mul(t[d], k));

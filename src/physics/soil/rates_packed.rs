@@ -11,11 +11,13 @@
 //!
 //! The sums therefore differ from `rates`' in round-off only (the tests compare them particle by
 //! particle). Artificial stress and Coulomb walls have no fast form: the solver runs `rates` for
-//! them.
+//! them. The gradient correction on every pair has one, in the force pass (the continuity pass
+//! has no correction).
 
 use crate::kernels::Kernel;
 use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::Neighbors;
+use crate::physics::gradient_correction_bonet_lok1999::PairCorrection;
 use crate::physics::models::SoilModel;
 
 /// What the soil force pass reads of a particle.
@@ -77,11 +79,14 @@ pub struct SoilPass {
 }
 
 /// Momentum of soil (or body) particle `i` with gravity, and its in-support neighbour count:
-/// `rates::soil_acceleration` without artificial stress and Coulomb walls.
+/// `rates::soil_acceleration` without artificial stress and Coulomb walls; with `corrected`,
+/// the Bonet & Lok gradient correction on every pair (`CorrectedPairs::All`), each pair's
+/// `∇W` replaced by `c_j (L_i + L_j) ∇W` ([`PairCorrection`]).
 #[inline]
 pub fn soil_acceleration_packed(
     v: &SoilPass,
     rec: &[SoilMomentumIn],
+    corrected: Option<&[PairCorrection]>,
     cells: &impl Neighbors,
     i: usize,
 ) -> (Vec3, u32) {
@@ -111,10 +116,14 @@ pub fn soil_acceleration_packed(
         let sj = &rj.s;
         let (xx, yy, zz) = (si[0] + sj[0] - pi, si[1] + sj[1] - pi, si[2] + sj[2] - pi);
         let (xy, xz, yz) = (si[3] + sj[3], si[4] + sj[4], si[5] + sj[5]);
+        let g = match corrected {
+            Some(l) => l[j].gradient(&l[i], &x),
+            None => x,
+        };
         let t = Vec3::new(
-            xx * x.x + xy * x.y + xz * x.z,
-            xy * x.x + yy * x.y + yz * x.z,
-            xz * x.x + yz * x.y + zz * x.z,
+            xx * g.x + xy * g.y + xz * g.z,
+            xy * g.x + yy * g.y + yz * g.z,
+            xz * g.x + yz * g.y + zz * g.z,
         );
         acc += t * (rj.mass * v.kernel.dw_dr_over_r(r));
     });
