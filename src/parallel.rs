@@ -50,6 +50,25 @@ pub fn par_zip3<A: Send, B: Send, C: Send>(
         .for_each(|(i, ((x, y), z))| f(i, x, y, z));
 }
 
+/// `f(i, &mut a[i], &mut b[i])` for every particle, in parallel, with what `f` returns
+/// combined by `combine` from `identity`: a loop that updates the particles and measures them
+/// on the way. `combine` must be exact (a minimum, a maximum) for the result to be independent
+/// of the thread count.
+pub fn par_zip2_reduce<A: Send, B: Send, R: Send + Sync + Copy>(
+    a: &mut [A],
+    b: &mut [B],
+    identity: R,
+    f: impl Fn(usize, &mut A, &mut B) -> R + Sync + Send,
+    combine: impl Fn(R, R) -> R + Sync + Send,
+) -> R {
+    a.par_iter_mut()
+        .zip(b.par_iter_mut())
+        .with_min_len(CHUNK)
+        .enumerate()
+        .map(|(i, (x, y))| f(i, x, y))
+        .reduce(|| identity, combine)
+}
+
 /// The largest value of `f(i)` over all particles (exact, so independent of the order).
 pub fn par_max(n: usize, f: impl Fn(usize) -> Real + Sync + Send) -> Real {
     (0..n)

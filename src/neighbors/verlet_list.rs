@@ -161,7 +161,14 @@ impl VerletLists {
             return true;
         }
         let (lo, hi) = par_bounds(pos.len(), |i| pos[i] - self.origin[i]);
-        (hi - lo).norm_squared() > self.skin * self.skin
+        self.stale_by(lo, hi)
+    }
+
+    /// [`VerletLists::stale`] from the componentwise least and greatest displacement `lo`,
+    /// `hi` of every particle since the build, measured by the caller (the kick-drift loop,
+    /// `solver::integrate`) from [`VerletLists::origin`].
+    pub fn stale_by(&self, lo: Vec3, hi: Vec3) -> bool {
+        self.blocks.is_empty() || (hi - lo).norm_squared() > self.skin * self.skin
     }
 
     /// The image shifts by code, if any axis is periodic.

@@ -135,6 +135,12 @@ pub(crate) struct Scratch {
     /// Bonet & Lok gradient correction matrix of each particle (scenes that ask for it).
     correction: Vec<Mat3>,
     wall_state: Vec<walls::WallState>,
+    /// The particles' least and greatest displacement since the lists' build, measured by the
+    /// kick-drift loop for the sort before the continuity pass (`pipeline::Fused`).
+    moved: Option<(Vec3, Vec3)>,
+    /// The lowest id failing the blow-up checks, found by the density update's loop for the
+    /// checks stage (`u32::MAX`: none).
+    first_failure: Option<u32>,
 }
 
 /// A scene in motion.
@@ -293,6 +299,19 @@ impl Solver {
         }
     }
 
+    /// Runs the measurements of `pipeline::Fused` on the way of other stages' loops (`true`,
+    /// as built) or as loops of their own (`false`), for the test that compares the two.
+    #[cfg(any(test, feature = "internals"))]
+    pub fn fuse_small_loops(&mut self, fuse: bool) {
+        self.pipeline.fused = match fuse {
+            true => pipeline::Fused::of(&self.pipeline.stages),
+            false => pipeline::Fused {
+                drift_measures_lists: false,
+                density_checks: false,
+            },
+        };
+    }
+
     /// Runs one stage on the current state without advancing time, for the criterion bench:
     /// `SortIfStale` sorts whatever the lists say, `Force` runs over the last step, the others
     /// over a zero step.
@@ -446,34 +465,59 @@ impl Solver {
             Stage::Force => self.force(dt),
             Stage::KickDrift => {
                 let damping = integrate::damping(self.clock.time, self.config.relaxation_time, dt);
-                integrate::kick_drift(&mut scene.particles, scratch, dt, damping);
+                let origin = self.hood.lists.origin();
+                let origin = (self.pipeline.fused.drift_measures_lists
+                    && origin.len() == scene.particles.len())
+                .then_some(origin);
+                let drift =
+                    integrate::kick_drift(&mut scene.particles, scratch, dt, damping, origin);
+                self.clock.amax = drift.amax;
+                scratch.moved = drift.moved;
             }
             Stage::BodiesBeforeContinuity => self.correct_bodies(dt, true),
-            Stage::SortIfStaleForContinuity => self.sort_if_stale(true),
+            Stage::SortIfStaleForContinuity => match scratch.moved.take() {
+                Some((lo, hi)) => {
+                    if self.hood.lists.stale_by(lo, hi) {
+                        self.resort(true);
+                    }
+                }
+                None => self.sort_if_stale(true),
+            },
             Stage::Continuity => match &mut self.pipeline.passes {
                 MediumPasses::Water(w) => w.continuity(scene, &self.hood.lists, scratch),
                 MediumPasses::Soil(s) => s.continuity(scene, &self.hood.lists, scratch, dt),
             },
-            Stage::DensityUpdate => integrate::density_update(
-                &mut scene.particles,
-                scratch,
-                &self.config.medium,
-                &self.coupling,
-                dt,
-            ),
+            Stage::DensityUpdate => {
+                let checks = self
+                    .pipeline
+                    .fused
+                    .density_checks
+                    .then_some((&scene.domain, self.config.max_speed));
+                let worst = integrate::density_update(
+                    &mut scene.particles,
+                    scratch,
+                    &self.config.medium,
+                    &self.coupling,
+                    dt,
+                    checks,
+                );
+                scratch.first_failure = checks.map(|_| worst);
+            }
             Stage::BodiesAfterContinuity => self.correct_bodies(dt, false),
             Stage::AdvanceClock => {
                 self.clock.time += dt;
                 self.clock.steps += 1;
             }
             Stage::ExcludeLeaving => self.exclude_leaving()?,
-            Stage::Checks => timestep::check(
-                &scene.particles,
-                &scene.domain,
-                self.config.max_speed,
-                self.clock.steps,
-                self.clock.time,
-            )?,
+            Stage::Checks => {
+                let (p, domain, max_speed) =
+                    (&scene.particles, &scene.domain, self.config.max_speed);
+                let (steps, time) = (self.clock.steps, self.clock.time);
+                match scratch.first_failure.take() {
+                    Some(worst) => timestep::blow_up_of(p, domain, max_speed, worst, steps, time)?,
+                    None => timestep::check(p, domain, max_speed, steps, time)?,
+                }
+            }
         }
         Ok(())
     }
@@ -496,7 +540,7 @@ impl Solver {
     }
 
     /// Stage 4: the medium's force pass, then the interface bodies' accelerations with their
-    /// real mass, the pair count and the largest acceleration.
+    /// real mass and the pair count (the largest acceleration is the kick-drift loop's).
     fn force(&mut self, dt: Real) {
         let (scene, hood, scratch) = (&mut self.scene, &self.hood, &mut self.scratch);
         let coupling = &mut self.coupling;
@@ -507,7 +551,6 @@ impl Solver {
         let Scratch { acc, pairs, .. } = scratch;
         coupling.finish_force(acc, pairs, &scene.particles, &scene.bodies, scene.gravity);
         self.clock.interactions += pairs.iter().map(|&n| n as u64).sum::<u64>();
-        self.clock.amax = par_max(acc.len(), |i| acc[i].norm());
     }
 
     /// Stages 5 and 7: the rigid correction of the bodies whose variant corrects before

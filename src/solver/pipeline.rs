@@ -114,6 +114,29 @@ pub(super) enum MediumPasses {
 pub(super) struct Pipeline {
     pub stages: Vec<Stage>,
     pub passes: MediumPasses,
+    pub fused: Fused,
+}
+
+/// The small per-particle loops a stage's loop does on the way, so that a step hands its
+/// work to the threads fewer times. Each holds only when no stage in between moves a particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Fused {
+    /// The kick-drift loop measures the lists' staleness for the sort before the continuity
+    /// pass (no body correction before the continuity moves particles in between).
+    pub drift_measures_lists: bool,
+    /// The density update runs the blow-up checks (no body correction after the continuity
+    /// and no exclusion of lost particles in between).
+    pub density_checks: bool,
+}
+
+impl Fused {
+    pub fn of(stages: &[Stage]) -> Self {
+        let has = |s: Stage| stages.contains(&s);
+        Self {
+            drift_measures_lists: !has(Stage::BodiesBeforeContinuity),
+            density_checks: !has(Stage::BodiesAfterContinuity) && !has(Stage::ExcludeLeaving),
+        }
+    }
 }
 
 impl Pipeline {
@@ -137,6 +160,7 @@ impl Pipeline {
         Self {
             stages: Self::stages(needs),
             passes: MediumPasses::Water(WaterPasses::new(w, form)),
+            fused: Fused::of(&Self::stages(needs)),
         }
     }
 
@@ -144,6 +168,7 @@ impl Pipeline {
         Self {
             stages: Self::stages(needs),
             passes: MediumPasses::Soil(SoilPasses::new(s, form, coulomb)),
+            fused: Fused::of(&Self::stages(needs)),
         }
     }
 

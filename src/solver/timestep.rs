@@ -1,6 +1,6 @@
 //! Time-step control and blow-up detection.
 
-use crate::math::Real;
+use crate::math::{Real, Vec3};
 use crate::neighbors::Domain;
 use crate::particles::Particles;
 
@@ -28,6 +28,40 @@ pub struct BlowUp {
     pub what: String,
 }
 
+/// Why moving particle `i` fails the blow-up checks, if it does.
+pub fn failure(p: &Particles, domain: &Domain, max_speed: Real, i: usize) -> Option<String> {
+    if !p.kind[i].moves() {
+        return None;
+    }
+    failure_of(&p.pos[i], &p.vel[i], p.rho[i], domain, max_speed)
+}
+
+/// Why a moving particle at `x` with velocity `v` and density `rho` fails the blow-up checks,
+/// if it does: NaN, runaway speed, out of the domain, non-positive density.
+pub fn failure_of(
+    x: &Vec3,
+    v: &Vec3,
+    rho: Real,
+    domain: &Domain,
+    max_speed: Real,
+) -> Option<String> {
+    if !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite()) && rho.is_finite()) {
+        Some("has a non-finite position, velocity or density (NaN)".to_string())
+    } else if v.norm() > max_speed {
+        Some(format!(
+            "moves at {:.3} m/s, above the runaway limit {:.3} m/s",
+            v.norm(),
+            max_speed
+        ))
+    } else if !domain.contains(x) {
+        Some("left the domain".to_string())
+    } else if rho <= 0.0 {
+        Some(format!("has a non-positive density {rho}"))
+    } else {
+        None
+    }
+}
+
 /// First sign of a blow-up, reported for the lowest particle id so that it is deterministic.
 pub fn check(
     p: &Particles,
@@ -36,46 +70,32 @@ pub fn check(
     step: u64,
     time: Real,
 ) -> Result<(), BlowUp> {
-    let failure = |i: usize| -> Option<String> {
-        if !p.kind[i].moves() {
-            return None;
-        }
-        let (x, v, rho) = (&p.pos[i], &p.vel[i], p.rho[i]);
-        if !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite()) && rho.is_finite())
-        {
-            Some("has a non-finite position, velocity or density (NaN)".to_string())
-        } else if v.norm() > max_speed {
-            Some(format!(
-                "moves at {:.3} m/s, above the runaway limit {:.3} m/s",
-                v.norm(),
-                max_speed
-            ))
-        } else if !domain.contains(x) {
-            Some("left the domain".to_string())
-        } else if rho <= 0.0 {
-            Some(format!("has a non-positive density {rho}"))
-        } else {
-            None
-        }
-    };
     // The lowest failing id, found in parallel (a minimum: the same on any thread count).
-    let worst =
-        crate::parallel::par_min(p.len(), |i| failure(i).map(|_| p.id[i]).unwrap_or(u32::MAX));
-    let worst = (worst != u32::MAX).then(|| {
-        let k = p.id.iter().position(|&q| q == worst).unwrap_or(0);
-        (worst, failure(k).unwrap_or_default())
+    let worst = crate::parallel::par_min(p.len(), |i| {
+        failure(p, domain, max_speed, i).map_or(u32::MAX, |_| p.id[i])
     });
-    match worst {
-        None => Ok(()),
-        Some((id, what)) => {
-            let k = p.id.iter().position(|&q| q == id).unwrap_or(0);
-            Err(BlowUp {
-                step,
-                time,
-                id,
-                pos: [p.pos[k].x, p.pos[k].y, p.pos[k].z],
-                what,
-            })
-        }
+    blow_up_of(p, domain, max_speed, worst, step, time)
+}
+
+/// The blow-up of the lowest failing id `worst` found by [`check`] or by a loop that checked
+/// on the way (`u32::MAX`: none failed).
+pub fn blow_up_of(
+    p: &Particles,
+    domain: &Domain,
+    max_speed: Real,
+    worst: u32,
+    step: u64,
+    time: Real,
+) -> Result<(), BlowUp> {
+    if worst == u32::MAX {
+        return Ok(());
     }
+    let k = p.id.iter().position(|&q| q == worst).unwrap_or(0);
+    Err(BlowUp {
+        step,
+        time,
+        id: worst,
+        pos: [p.pos[k].x, p.pos[k].y, p.pos[k].z],
+        what: failure(p, domain, max_speed, k).unwrap_or_default(),
+    })
 }

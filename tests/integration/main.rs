@@ -9,6 +9,7 @@ mod determinism;
 mod docs_pages;
 mod energy_gain;
 mod ensemble;
+mod fused_loops;
 mod fuzz_input;
 mod gradient_correction;
 mod held_box;
