@@ -78,7 +78,7 @@ pub enum Command {
     /// Regenerate every figure and table of the report into reports/ (index.md, index.html),
     /// reusing saved runs whose parameters and code are unchanged.
     Report {
-        /// Add the paper resolutions (much longer; with --studies, the two impacts at Δd 0.05 m take about 2 h each on one thread).
+        /// Add the paper resolutions (much longer; with --studies, the two impacts at Δd 0.05 m, 263 220 particles each, take up to about 2 h each on one thread).
         #[arg(long)]
         paper: bool,
         /// Run every simulation afresh.
@@ -95,8 +95,8 @@ pub enum Command {
         render_only: bool,
         /// Add the impact study: both impacts over the soil's friction angle (20-40 deg) and
         /// Young's modulus (1-50 MPa), 18 runs of a few minutes each; and where the body ends
-        /// up: both impacts at three resolutions and as ensembles of 8, 22 runs, about 2 h on 2
-        /// cores.
+        /// up: both impacts at three resolutions and as ensembles of 8, 22 runs (`report
+        /// --studies` in all: 112 runs, about 1 h 15 min on 2 cores).
         #[arg(long)]
         studies: bool,
         /// Also write the report as DIR/validation.md with its figures as PNG in DIR/figures/

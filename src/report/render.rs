@@ -384,7 +384,9 @@ pub fn performance(
             t.wall_s_per_simulated_s
         );
     }
-    let mut series = Vec::new();
+    // The legend names the scenario only (a method's name can be longer than the legend's
+    // room); the caption says which method each line is.
+    let (mut series, mut methods) = (Vec::new(), Vec::new());
     for st in studies {
         if let Some((method, list)) = st.methods.first() {
             let pts: Vec<(f64, f64)> = list
@@ -395,7 +397,8 @@ pub fn performance(
                     (t.particles as f64, t.wall_s / t.steps.max(1) as f64)
                 })
                 .collect();
-            series.push(Series::line(&format!("{} ({method})", st.scenario), pts));
+            series.push(Series::line(st.scenario, pts));
+            methods.push(format!("`{}` {method}", st.scenario));
         }
     }
     // Linear cost for reference: through the first series' largest run, over the sizes shown.
@@ -451,7 +454,7 @@ pub fn performance(
     let width = 900 * cells.len() as u32;
     write_layout(&stem, &[Row { height: 520, cells }], width)?;
     Ok(vec![
-        Item::figure("Performance — run time against particle count", &stem, &caption(&[], &format!("Left: wall time per step ({}, runs side by side) against the number of particles for the resolution series of each validation scenario (first method of each), with a line of linear cost for reference; {bench_note}. Data: `performance.csv`.", threads_used(runs)))),
+        Item::figure("Performance — run time against particle count", &stem, &caption(&[], &format!("Left: wall time per step ({}, runs side by side) against the number of particles for the resolution series of each validation scenario (its first method: {}), with a line of linear cost for reference; {bench_note}. Data: `performance.csv`.", threads_used(runs), methods.join("; ")))),
         Item::table("Speed of every run of the report", &table),
     ])
 }

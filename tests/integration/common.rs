@@ -84,6 +84,15 @@ pub fn scenario_path(name: &str) -> PathBuf {
         .join(format!("{name}.toml"))
 }
 
+/// The solver of canonical scenario `name` with the `--set` overrides `sets`.
+pub fn solver_of(name: &str, sets: &[&str]) -> Solver {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = sphpms::scenario::load(&scenario_path(name), &sets)
+        .unwrap()
+        .scenario;
+    Solver::from_scenario(&sc).unwrap()
+}
+
 /// A fresh empty folder under the target directory.
 pub fn temp_dir(tag: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(tag);

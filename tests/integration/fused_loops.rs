@@ -1,18 +1,9 @@
 //! The small loops that ride on other stages' loops (`solver::pipeline::Fused`: the lists'
 //! staleness on the kick-drift, the blow-up checks on the density update, the largest
 //! acceleration on the kick-drift) give what separate loops give, bit for bit.
-use crate::common::scenario_path;
+use crate::common::solver_of;
 use sphpms::bench::{self, SceneType};
-use sphpms::scenario;
 use sphpms::solver::Solver;
-
-fn from_file(name: &str, sets: &[&str]) -> Solver {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let sc = scenario::load(&scenario_path(name), &sets)
-        .unwrap()
-        .scenario;
-    Solver::from_scenario(&sc).unwrap()
-}
 
 /// Steps `a` (fused) and `b` (separate loops) side by side; both must take the same steps and
 /// stop at the same blow-up, if any. Returns the steps taken and the sorts.
@@ -61,15 +52,15 @@ type Build = dyn Fn() -> Solver;
 #[test]
 fn fused_loops_give_the_separate_loops_results() {
     let cases: Vec<(&str, Box<Build>)> = vec![
-        ("dam break", Box::new(|| from_file("dam-break-slab", &[]))),
+        ("dam break", Box::new(|| solver_of("dam-break-slab", &[]))),
         (
             "soil collapse",
-            Box::new(|| from_file("soil-collapse-slab", &[])),
+            Box::new(|| solver_of("soil-collapse-slab", &[])),
         ),
-        ("resting body", Box::new(|| from_file("resting-body", &[]))),
+        ("resting body", Box::new(|| solver_of("resting-body", &[]))),
         (
             "resting body, rigid-continuity",
-            Box::new(|| from_file("resting-body", &["variant=rigid-continuity"])),
+            Box::new(|| solver_of("resting-body", &["variant=rigid-continuity"])),
         ),
         (
             "water box (periodic)",
@@ -97,7 +88,7 @@ fn fused_loops_give_the_separate_loops_results() {
 /// step with the same particle and message either way.
 #[test]
 fn fused_checks_stop_a_run_where_the_separate_checks_do() {
-    let build = || from_file("dam-break-slab", &["numerics.max_speed=0.05"]);
+    let build = || solver_of("dam-break-slab", &["numerics.max_speed=0.05"]);
     let (mut a, mut b) = (build(), build());
     let (steps, _) = step_both(&mut a, &mut b, 2000, "dam break, runaway limit 0.05 m/s");
     assert!(steps < 2000, "the dam break did not reach 0.05 m/s");

@@ -4,8 +4,7 @@
 //! not a check: `cargo test --release measure_pair_once_passes -- --ignored --nocapture`).
 #![cfg(target_arch = "x86_64")]
 
-use super::common::scenario_path;
-use crate::common::{soil_records, water_continuity_records, water_momentum_records};
+use crate::common::{soil_records, solver_of, water_continuity_records, water_momentum_records};
 use sphpms::bench::{build, SceneType};
 use sphpms::math::Vec3;
 use sphpms::neighbors::HalfLists;
@@ -15,7 +14,6 @@ use sphpms::physics::fluid_rates_avx2;
 use sphpms::physics::gradient_correction_bonet_lok1999::CorrectedPairs;
 use sphpms::physics::pair_passes::PairPasses;
 use sphpms::physics::soil::rates_packed::{soil_acceleration_packed, SoilPass};
-use sphpms::scenario;
 use sphpms::solver::pair_once::{soil_force, water_continuity, water_force};
 use sphpms::solver::Solver;
 use std::time::Instant;
@@ -64,14 +62,6 @@ fn once(s: &Solver, x: &Inputs) -> (Vec<Vec3>, Vec<u32>, Vec<f64>) {
     (acc, pairs, drho)
 }
 
-fn solver(name: &str, sets: &[&str]) -> Solver {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let sc = scenario::load(&scenario_path(name), &sets)
-        .unwrap()
-        .scenario;
-    Solver::from_scenario(&sc).unwrap()
-}
-
 #[test]
 fn the_pair_once_passes_give_the_scalar_two_sided_rates() {
     if !std::arch::is_x86_feature_detected!("avx2") {
@@ -79,10 +69,10 @@ fn the_pair_once_passes_give_the_scalar_two_sided_rates() {
         return;
     }
     let mut runs = [
-        ("dam break", solver("dam-break-slab", &[]), false),
+        ("dam break", solver_of("dam-break-slab", &[]), false),
         (
             "dam break, no-slip walls",
-            solver("dam-break-slab", &["walls.0.slip=no-slip"]),
+            solver_of("dam-break-slab", &["walls.0.slip=no-slip"]),
             true,
         ),
         (

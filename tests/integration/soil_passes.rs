@@ -3,7 +3,7 @@
 //! gradients and accelerations to round-off, particle by particle: the Bui collapse as a slab
 //! (walls, a periodic z axis) and in the plane, mid-flow, and the bench's periodic soil box in
 //! its shear flow. And a run with the fast passes stays with the reference run.
-use super::common::{scenario_path, soil_fields};
+use super::common::{soil_fields, solver_of};
 use crate::common::soil_records;
 use sphpms::bench::{self, SceneType};
 use sphpms::math::{Mat3, Vec3};
@@ -16,20 +16,11 @@ use sphpms::physics::soil::rates::{soil_acceleration, soil_continuity, SoilView}
 use sphpms::physics::soil::rates_packed::{
     soil_acceleration_packed, soil_continuity_packed, SoilPass,
 };
-use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// One form of both soil passes: particle `i`'s density rate, velocity gradient, acceleration
 /// and in-support pair count.
 type Form<'a> = dyn Fn(usize) -> (f64, sphpms::math::Mat3, Vec3, u32) + 'a;
-
-fn collapse(name: &str, sets: &[&str]) -> Solver {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let sc = scenario::load(&scenario_path(name), &sets)
-        .unwrap()
-        .scenario;
-    Solver::from_scenario(&sc).unwrap()
-}
 
 /// The Bonet & Lok matrices of every particle (the identity for walls, as the solver keeps
 /// them) in one form, and the records of the corrected force pass.
@@ -160,8 +151,8 @@ fn compare(s: &Solver, corrected: bool) -> Vec<[f64; 4]> {
 /// collapses).
 fn mid_flow(sets: &[&str], bench: SceneType) -> Vec<(&'static str, Solver)> {
     let mut runs = vec![
-        ("slab collapse", collapse("soil-collapse-slab", sets)),
-        ("plane collapse", collapse("soil-collapse", sets)),
+        ("slab collapse", solver_of("soil-collapse-slab", sets)),
+        ("plane collapse", solver_of("soil-collapse", sets)),
         (bench.name(), bench::build(bench, 4000).unwrap()),
     ];
     for (_, s) in &mut runs {
@@ -213,7 +204,7 @@ fn the_fast_soil_passes_give_the_corrected_reference_rates() {
 /// triangle only).
 #[test]
 fn the_soil_stress_stays_symmetric() {
-    let mut s = collapse("soil-collapse", &[]);
+    let mut s = solver_of("soil-collapse", &[]);
     for _ in 0..200 {
         s.step(1.0).unwrap();
     }
@@ -233,8 +224,8 @@ fn the_soil_stress_stays_symmetric() {
 /// visible size over that time).
 #[test]
 fn a_run_with_the_fast_soil_passes_follows_the_reference_run() {
-    let mut fast = collapse("soil-collapse", &[]);
-    let mut reference = collapse("soil-collapse", &[]);
+    let mut fast = solver_of("soil-collapse", &[]);
+    let mut reference = solver_of("soil-collapse", &[]);
     reference.use_reference_soil_passes(true);
     assert_eq!(reference.pair_passes(), "scalar");
     while fast.clock.time < 0.05 {
