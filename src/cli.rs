@@ -78,7 +78,7 @@ pub enum Command {
     /// Regenerate every figure and table of the report into reports/ (index.md, index.html),
     /// reusing saved runs whose parameters and code are unchanged.
     Report {
-        /// Add the paper resolutions (much longer; with --studies, the two impacts at Δd 0.05 m, 263 220 particles each, take up to about 2 h each on one thread).
+        /// Add the paper resolutions (much longer; with --studies, the two impacts at Δd 0.05 m, 263 220 particles each, take about 1 h each on one thread).
         #[arg(long)]
         paper: bool,
         /// Run every simulation afresh.
