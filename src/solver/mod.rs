@@ -9,7 +9,6 @@
 //! bit the same on any number of threads. The parallel loops go through `crate::parallel`.
 
 mod body_pair_correction;
-mod correction_records;
 mod coupling;
 mod integrate;
 #[cfg(target_arch = "x86_64")]

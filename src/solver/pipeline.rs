@@ -72,30 +72,6 @@ impl Stage {
         }
     }
 
-    /// Whether the stage moves particles or changes which of them take part: a measure of the
-    /// positions taken before it (the lists' staleness, the blow-up checks) does not hold after
-    /// it. The sorts reorder the particles without moving them; `Fused::of` reads this.
-    pub fn moves_particles(self) -> bool {
-        match self {
-            Stage::KickDrift
-            | Stage::BodiesBeforeContinuity
-            | Stage::BodiesAfterContinuity
-            | Stage::ExcludeLeaving => true,
-            Stage::BodiesBeginStep
-            | Stage::TimeStep
-            | Stage::SortIfStale
-            | Stage::ViscosityVelocity
-            | Stage::Walls
-            | Stage::InterfaceState
-            | Stage::Force
-            | Stage::SortIfStaleForContinuity
-            | Stage::Continuity
-            | Stage::DensityUpdate
-            | Stage::AdvanceClock
-            | Stage::Checks => false,
-        }
-    }
-
     /// Every stage, in the order of a step that has them all.
     pub const ALL: [Stage; 16] = [
         Stage::BodiesBeginStep,
@@ -154,19 +130,11 @@ pub(super) struct Fused {
 }
 
 impl Fused {
-    /// Which fusions hold for `stages`: a measure taken in one stage's loop stands for a later
-    /// stage only if no stage in between [`Stage::moves_particles`].
     pub fn of(stages: &[Stage]) -> Self {
-        let still_between = |from: Stage, to: Stage| {
-            let at = |s: Stage| stages.iter().position(|&t| t == s);
-            match (at(from), at(to)) {
-                (Some(a), Some(b)) => stages[a + 1..b].iter().all(|s| !s.moves_particles()),
-                _ => false,
-            }
-        };
+        let has = |s: Stage| stages.contains(&s);
         Self {
-            drift_measures_lists: still_between(Stage::KickDrift, Stage::SortIfStaleForContinuity),
-            density_checks: still_between(Stage::DensityUpdate, Stage::Checks),
+            drift_measures_lists: !has(Stage::BodiesBeforeContinuity),
+            density_checks: !has(Stage::BodiesAfterContinuity) && !has(Stage::ExcludeLeaving),
         }
     }
 }
@@ -188,22 +156,20 @@ impl Pipeline {
             .collect()
     }
 
-    fn with_passes(needs: &Needs, passes: MediumPasses) -> Self {
-        let stages = Self::stages(needs);
-        let fused = Fused::of(&stages);
+    pub fn for_water(needs: &Needs, w: WaterModel, form: PairPasses) -> Self {
         Self {
-            stages,
-            passes,
-            fused,
+            stages: Self::stages(needs),
+            passes: MediumPasses::Water(WaterPasses::new(w, form)),
+            fused: Fused::of(&Self::stages(needs)),
         }
     }
 
-    pub fn for_water(needs: &Needs, w: WaterModel, form: PairPasses) -> Self {
-        Self::with_passes(needs, MediumPasses::Water(WaterPasses::new(w, form)))
-    }
-
     pub fn for_soil(needs: &Needs, s: SoilModel, form: PairPasses, coulomb: bool) -> Self {
-        Self::with_passes(needs, MediumPasses::Soil(SoilPasses::new(s, form, coulomb)))
+        Self {
+            stages: Self::stages(needs),
+            passes: MediumPasses::Soil(SoilPasses::new(s, form, coulomb)),
+            fused: Fused::of(&Self::stages(needs)),
+        }
     }
 
     /// The form the pair passes run in for `scene`, for the run's summary.
@@ -212,53 +178,5 @@ impl Pipeline {
             MediumPasses::Water(w) => w.form_name(scene),
             MediumPasses::Soil(s) => s.form_name(scene),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn needs(rigid_before: bool, rigid_after: bool, exclude_lost: bool) -> Needs {
-        Needs {
-            walls: true,
-            bodies: rigid_before || rigid_after,
-            interface_bodies: false,
-            rigid_before,
-            rigid_after,
-            exclude_lost,
-        }
-    }
-
-    #[test]
-    fn a_stage_that_moves_particles_inside_a_window_turns_its_fusion_off() {
-        for s in Stage::ALL {
-            let ends = [Stage::KickDrift, Stage::SortIfStaleForContinuity];
-            if ends.contains(&s) {
-                continue;
-            }
-            let fused = Fused::of(&[Stage::KickDrift, s, Stage::SortIfStaleForContinuity]);
-            assert_eq!(fused.drift_measures_lists, !s.moves_particles(), "{s:?}");
-            // A stage outside the window changes nothing.
-            let fused = Fused::of(&[s, Stage::KickDrift, Stage::SortIfStaleForContinuity]);
-            assert!(fused.drift_measures_lists, "{s:?}");
-        }
-        // Without its reader in the list, a measure is not fused.
-        assert!(!Fused::of(&[Stage::DensityUpdate]).density_checks);
-    }
-
-    #[test]
-    fn the_pipelines_fuse_what_no_body_correction_or_exclusion_crosses() {
-        let fused = |n: Needs| Fused::of(&Pipeline::stages(&n));
-        let all = Fused {
-            drift_measures_lists: true,
-            density_checks: true,
-        };
-        assert_eq!(fused(needs(false, false, false)), all);
-        assert!(!fused(needs(true, false, false)).drift_measures_lists);
-        assert!(fused(needs(true, false, false)).density_checks);
-        assert!(fused(needs(false, true, false)).drift_measures_lists);
-        assert!(!fused(needs(false, true, false)).density_checks);
-        assert!(!fused(needs(false, false, true)).density_checks);
     }
 }

@@ -4,7 +4,6 @@
 //! AVX2 where the CPU has it) or the reference form of `physics::soil::rates`, which alone has
 //! artificial stress, Coulomb walls and the gradient correction.
 
-use super::correction_records::CorrectionRecords;
 use super::coupling::BodyCoupling;
 #[cfg(target_arch = "x86_64")]
 use super::pair_once;
@@ -13,7 +12,9 @@ use crate::math::{Mat3, Real, Vec3};
 use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2, par_zip3};
 use crate::particles::{Kind, Particles};
-use crate::physics::gradient_correction_bonet_lok1999::{correction_matrix, CorrectedPairs};
+use crate::physics::gradient_correction_bonet_lok1999::{
+    correction_matrix, CorrectedPairs, PairCorrection, VolumeIn,
+};
 use crate::physics::models::SoilModel;
 use crate::physics::pair_passes::PairPasses;
 use crate::physics::soil::artificial_stress_monaghan2000::artificial_stress;
@@ -46,8 +47,10 @@ pub(in crate::solver) struct SoilPasses {
     /// `once`).
     half: HalfLists,
     partner_acc: Vec<[Real; 4]>,
-    /// The packed form's records for the gradient correction on every pair.
-    corrections: CorrectionRecords,
+    /// The packed form's records for the gradient correction on every pair: the positions
+    /// and volumes its matrices are summed from, and each particle's matrix for the pairs.
+    volumes: Vec<VolumeIn>,
+    corrections: Vec<PairCorrection>,
 }
 
 impl SoilPasses {
@@ -69,7 +72,8 @@ impl SoilPasses {
             art: Vec::new(),
             half: HalfLists::default(),
             partner_acc: Vec::new(),
-            corrections: CorrectionRecords::default(),
+            volumes: Vec::new(),
+            corrections: Vec::new(),
         }
     }
 
@@ -146,11 +150,7 @@ impl SoilPasses {
             // From every particle's own volume, before the interface bodies' state is swapped
             // in. A wall's matrix is never read (its pairs take the moving particle's).
             match self.form {
-                SoilForm::Packed(f) => {
-                    let (p, matrices) = (&scene.particles, &mut scratch.correction);
-                    self.corrections
-                        .update(f, &scene.kernel, lists, p, matrices)
-                }
+                SoilForm::Packed(f) => self.pair_corrections(f, scene, lists, scratch),
                 SoilForm::Reference => correction_matrices(scene, lists, &mut scratch.correction),
             }
         }
@@ -186,7 +186,7 @@ impl SoilPasses {
         let corrected = self
             .model
             .gradient_correction
-            .then_some(self.corrections.pairs());
+            .then_some(&self.corrections[..]);
         let (p, coupling_ref) = (&scene.particles, &*coupling);
         let body_view = match view.correction {
             CorrectedPairs::None => SoilView {
@@ -214,6 +214,36 @@ impl SoilPasses {
 
     /// The packed form's Bonet & Lok matrices into `scratch.correction` (the identity for
     /// walls, as `correction_matrices`), and their records for the force pass.
+    fn pair_corrections(
+        &mut self,
+        form: PairPasses,
+        scene: &Scene,
+        lists: &VerletLists,
+        scratch: &mut Scratch,
+    ) {
+        let p = &scene.particles;
+        let (pos, mass, rho, kind) = (&p.pos, &p.mass, &p.rho, &p.kind);
+        self.volumes.resize(p.len(), VolumeIn::default());
+        par_map(&mut self.volumes, |i| VolumeIn {
+            pos: pos[i],
+            volume: mass[i] / rho[i],
+        });
+        let (volumes, kernel) = (&self.volumes, &scene.kernel);
+        scratch.correction.resize(p.len(), Mat3::identity());
+        par_map(&mut scratch.correction, |i| {
+            if kind[i] == Kind::Wall {
+                Mat3::identity()
+            } else {
+                form.correction_matrix(kernel, volumes, lists, i)
+            }
+        });
+        let matrix = &scratch.correction;
+        self.corrections.resize(p.len(), PairCorrection::default());
+        par_map(&mut self.corrections, |i| {
+            PairCorrection::new(&matrix[i], kind[i] == Kind::Wall)
+        });
+    }
+
     fn artificial_stresses(&mut self, p: &Particles) {
         self.art.resize(p.len(), Mat3::zeros());
         let (stress, rho, kind, eps) = (&p.stress, &p.rho, &p.kind, self.model.art_epsilon);

@@ -2,7 +2,6 @@
 //! `physics::fluid_rates`) and the continuity pass (seed eq. 7), each over packed records filled
 //! right before it, in the form chosen at construction.
 
-use super::correction_records::CorrectionRecords;
 use super::coupling::BodyCoupling;
 #[cfg(target_arch = "x86_64")]
 use super::pair_once;
@@ -12,7 +11,7 @@ use crate::neighbors::{HalfLists, VerletLists};
 use crate::parallel::{par_map, par_zip2};
 use crate::particles::{Kind, Particles};
 use crate::physics::fluid_rates::{water_acceleration, ContinuityIn, MomentumIn, WaterPass};
-use crate::physics::gradient_correction_bonet_lok1999::CorrectedPairs;
+use crate::physics::gradient_correction_bonet_lok1999::{CorrectedPairs, PairCorrection, VolumeIn};
 use crate::physics::models::WaterModel;
 use crate::physics::pair_passes::PairPasses;
 use crate::scenario::schema::Slip;
@@ -29,8 +28,10 @@ pub(in crate::solver) struct WaterPasses {
     half: HalfLists,
     partner_acc: Vec<[Real; 4]>,
     partner_drho: Vec<Real>,
-    /// The gradient correction's records.
-    corrections: CorrectionRecords,
+    /// The gradient correction's records: the positions and volumes its matrices are summed
+    /// from, and each particle's matrix for the force pass's pairs.
+    volumes: Vec<VolumeIn>,
+    corrections: Vec<PairCorrection>,
 }
 
 impl WaterPasses {
@@ -43,7 +44,8 @@ impl WaterPasses {
             half: HalfLists::default(),
             partner_acc: Vec::new(),
             partner_drho: Vec::new(),
-            corrections: CorrectionRecords::default(),
+            volumes: Vec::new(),
+            corrections: Vec::new(),
         }
     }
 
@@ -94,9 +96,7 @@ impl WaterPasses {
         let p = &scene.particles;
         self.pack_momentum(p, coupling, scratch);
         if self.model.gradient_correction {
-            let (form, kernel) = (self.form, &scene.kernel);
-            let matrices = &mut scratch.correction;
-            self.corrections.update(form, kernel, lists, p, matrices);
+            self.correction_matrices(scene, lists, scratch);
         }
         let records = &self.momentum_in;
         let volume = |j: usize| records[j].mass / records[j].rho;
@@ -120,7 +120,7 @@ impl WaterPasses {
         let corrected = self
             .model
             .gradient_correction
-            .then_some(self.corrections.pairs());
+            .then_some(&self.corrections[..]);
         let coupling = &*coupling;
         let body_pass = match pass.correction {
             CorrectedPairs::None => WaterPass {
@@ -160,6 +160,33 @@ impl WaterPasses {
             },
             wall: (kind[i] == Kind::Wall) as u8 as Real,
         });
+    }
+
+    /// Bonet & Lok (1999) matrices of every moving particle, from the records' volumes (walls
+    /// keep the identity), and their records for the force pass's pairs.
+    fn correction_matrices(&mut self, scene: &Scene, lists: &VerletLists, scratch: &mut Scratch) {
+        let records = &self.momentum_in;
+        self.volumes.resize(records.len(), VolumeIn::default());
+        par_map(&mut self.volumes, |i| VolumeIn {
+            pos: records[i].pos,
+            volume: records[i].mass / records[i].rho,
+        });
+        let mut corr = std::mem::take(&mut scratch.correction);
+        corr.resize(scratch.acc.len(), Mat3::identity());
+        let (kernel, volumes, form) = (&scene.kernel, &self.volumes, self.form);
+        par_map(&mut corr, |i| {
+            if records[i].wall == 0.0 {
+                form.correction_matrix(kernel, volumes, lists, i)
+            } else {
+                Mat3::identity()
+            }
+        });
+        self.corrections
+            .resize(records.len(), PairCorrection::default());
+        par_map(&mut self.corrections, |i| {
+            PairCorrection::new(&corr[i], records[i].wall > 0.0)
+        });
+        scratch.correction = corr;
     }
 
     /// Stage 6's pass: `Dρ/Dt` of every moving particle (0 for the others) into `scratch.drho`.
