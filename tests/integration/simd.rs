@@ -3,7 +3,7 @@
 //! accelerations to round-off, particle by particle: a dam break (walls, a periodic z axis,
 //! moving water) after 30 steps, the same with no-slip walls (whose ghost velocities enter the
 //! viscosity), and the bench's periodic water box in its shear flow.
-use super::common::scenario_path;
+use super::common::solver_of;
 use crate::common::{water_continuity_records, water_momentum_records};
 use sphpms::bench::{self, SceneType};
 use sphpms::math::Mat3;
@@ -14,7 +14,6 @@ use sphpms::physics::gradient_correction_avx2 as correction_avx2;
 use sphpms::physics::gradient_correction_bonet_lok1999::{
     correction_matrix, CorrectedPairs, PairCorrection, VolumeIn,
 };
-use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// The largest differences between the scalar and AVX2 passes over the medium and body
@@ -99,17 +98,11 @@ fn the_avx2_passes_give_the_scalar_rates() {
         eprintln!("this CPU has no AVX2: nothing to compare");
         return;
     }
-    let scene = |sets: &[String]| {
-        let sc = scenario::load(&scenario_path("dam-break-slab"), sets)
-            .unwrap()
-            .scenario;
-        Solver::from_scenario(&sc).unwrap()
-    };
     let mut runs = [
-        ("dam break", scene(&[]), false),
+        ("dam break", solver_of("dam-break-slab", &[]), false),
         (
             "dam break, no-slip walls",
-            scene(&["walls.0.slip=no-slip".to_string()]),
+            solver_of("dam-break-slab", &["walls.0.slip=no-slip"]),
             true,
         ),
         (
@@ -139,13 +132,7 @@ fn the_corrected_avx2_force_pass_gives_the_scalar_rates() {
         eprintln!("this CPU has no AVX2: nothing to compare");
         return;
     }
-    let scene = |name: &str, sets: &[&str]| {
-        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let sc = scenario::load(&scenario_path(name), &sets)
-            .unwrap()
-            .scenario;
-        Solver::from_scenario(&sc).unwrap()
-    };
+    let scene = solver_of;
     let corrected = ["materials.0.gradient_correction=bonet-lok"];
     let mut runs = [
         ("dam break", scene("dam-break-slab", &corrected), false),

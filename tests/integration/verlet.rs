@@ -151,14 +151,7 @@ fn wall_particles_list_only_the_medium() {
 /// neighbours stay the brute-force ones while the dam breaks (checked every 5 steps).
 #[test]
 fn a_thin_periodic_water_slab_narrows_the_skin_and_finds_every_pair() {
-    use super::common::scenario_path;
-    use sphpms::scenario;
-    use sphpms::solver::Solver;
-    let sets = ["numerics.h_factor=1.5".to_string()];
-    let sc = scenario::load(&scenario_path("dam-break-slab"), &sets)
-        .unwrap()
-        .scenario;
-    let mut s = Solver::from_scenario(&sc).unwrap();
+    let mut s = super::common::solver_of("dam-break-slab", &["numerics.h_factor=1.5"]);
     let builds = s.clock.rebuilds;
     for step in 0..60 {
         s.step(1.0).unwrap();

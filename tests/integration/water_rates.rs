@@ -3,10 +3,9 @@
 //! pass sees, also in a step whose Verlet lists are rebuilt (and the particles re-sorted)
 //! between the drift and the continuity pass: what the pass gathers of each neighbour must
 //! belong to that neighbour after the sort.
-use super::common::scenario_path;
+use super::common::solver_of;
 use sphpms::neighbors::brute_force;
 use sphpms::particles::Kind;
-use sphpms::scenario;
 use sphpms::solver::Solver;
 
 /// `Dρ/Dt` of medium particle `i` by brute force, for densities `rho` (the step's, before
@@ -29,10 +28,7 @@ fn continuity(s: &Solver, rho: &[f64], i: usize) -> f64 {
 
 #[test]
 fn the_density_rate_is_the_continuity_equation_also_after_a_sort_mid_step() {
-    let sc = scenario::load(&scenario_path("dam-break-slab"), &[])
-        .unwrap()
-        .scenario;
-    let mut s = Solver::from_scenario(&sc).unwrap();
+    let mut s = solver_of("dam-break-slab", &[]);
     let mut checked = [false; 2];
     for _ in 0..200 {
         let (builds, slots_before) = (s.clock.rebuilds, s.scene.particles.slots_by_id());
